@@ -1,0 +1,1 @@
+//! api subsystem (see lib.rs for the map).

@@ -1,0 +1,1 @@
+//! audio subsystem (see lib.rs for the map).

@@ -1,0 +1,1 @@
+//! fpga subsystem (see lib.rs for the map).

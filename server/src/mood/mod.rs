@@ -1,0 +1,1 @@
+//! mood subsystem (see lib.rs for the map).

@@ -1,0 +1,1 @@
+//! render subsystem (see lib.rs for the map).

@@ -1,0 +1,1 @@
+//! rig subsystem (see lib.rs for the map).

@@ -1,0 +1,1 @@
+//! scene subsystem (see lib.rs for the map).
