@@ -16,6 +16,7 @@ pub mod error;
 pub mod fpga;
 pub mod frame;
 pub mod mood;
+pub mod pipeline;
 pub mod render;
 pub mod rig;
 pub mod scene;

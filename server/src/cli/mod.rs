@@ -2,6 +2,8 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod serve;
+
 #[derive(Parser, Debug)]
 #[command(name = "raybeat", version, about = "Music-driven ray-marched visuals: analysis, rendering, live server, FPGA model")]
 pub struct Cli {
@@ -11,8 +13,12 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Run the live visualiser server (REST + WebSocket + the page).
+    Serve(serve::ServeArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {}
+    match cli.command {
+        Command::Serve(a) => serve::run(a),
+    }
 }

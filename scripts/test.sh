@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The whole test suite: installs every dependency (scripts/setup.sh), then runs the Rust
+# tests, the RTL lint and tests, and the web/browser tests. Each runner prints its own
+# summary line; this script ends with one line per step and exits non-zero if any failed.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+export NODEVICE_SELECT=1 CARGO_TERM_COLOR=never
+
+scripts/setup.sh || { echo "test: setup failed"; exit 1; }
+
+results=()
+failed=0
+step() {
+  local name=$1; shift
+  echo
+  echo "=== $name: $*"
+  local t0=$SECONDS
+  if "$@"; then results+=("PASS  $name ($((SECONDS - t0)) s)")
+  else results+=("FAIL  $name ($((SECONDS - t0)) s)"); failed=1; fi
+}
+
+step "cargo test" cargo test --no-fail-fast
+if [ -f rtl/Makefile ]; then step "rtl lint+test" make -C rtl lint test; fi
+if grep -q '"test"' package.json 2>/dev/null; then
+  step "web build" npm run build
+  step "web + browser tests" npm test
+fi
+
+echo
+echo "=== summary"
+printf '%s\n' "${results[@]}"
+exit $failed

@@ -1,0 +1,183 @@
+// raybeat page: straight-line set-up, then one animation loop.
+import { api } from './api';
+import { initGpu } from './gpu';
+import { FrameSocket } from './net';
+import { Player } from './player';
+import { createRenderer, type Renderer } from './renderer';
+import { startFpgaView } from './fpga';
+import { startMic } from './mic';
+import type { Catalog, ParamsView, SongInfo } from './types';
+import { drawSpectrum, el, renderParams, renderScenes, renderSongs, showGpuError, toast, updateReadouts } from './ui';
+
+const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/api/ws`;
+let catalog: Catalog = { scenes: [] };
+let params: ParamsView | undefined;
+let songs: SongInfo[] = [];
+let renderer: Renderer | undefined;
+let stopMic: (() => void) | undefined;
+let stopFpga: (() => void) | undefined;
+
+const refreshSongs = async () => {
+  songs = await api.songs();
+  renderSongs(songs, player.song);
+};
+
+const showParams = () => {
+  const scene = catalog.scenes.find((s) => s.name === params?.scene);
+  if (scene && params) {
+    renderScenes(catalog, scene.name);
+    renderParams(scene, params, (name, v) => void api.patchParams({ overrides: { [name]: v } }).catch((e) => toast(String(e))));
+  }
+};
+
+const socket = new FrameSocket(wsUrl, {
+  onParams: (p) => {
+    params = p;
+    showParams();
+  },
+  onProgress: (_song, _p, status) => {
+    if (status !== 'analyzing') void refreshSongs();
+  },
+  onError: (code, message) => toast(`${code}: ${message}`),
+  onStatus: (up) => !up && toast('connection to the server lost, retrying…'),
+});
+const player = new Player(el.audio, (t) => socket.send({ type: 'position', t }));
+
+const selectSong = (id: string, autoplay: boolean) => {
+  const s = songs.find((x) => x.id === id);
+  if (!s) return;
+  player.load(s.id, s.audio_url);
+  socket.play(s.id, 0);
+  socket.send({ type: 'pause' });
+  if (autoplay) void el.audio.play();
+};
+
+const togglePlay = () => (el.audio.paused ? void el.audio.play() : el.audio.pause());
+el.audio.onplay = () => {
+  el.play.textContent = '❚❚';
+  if (player.song) socket.send({ type: 'play', song: player.song, position: el.audio.currentTime });
+};
+el.audio.onpause = () => {
+  el.play.textContent = '▶';
+  socket.send({ type: 'pause' });
+};
+el.audio.onseeked = () => socket.send({ type: 'seek', t: el.audio.currentTime });
+el.play.onclick = togglePlay;
+el.seek.oninput = () => (el.audio.currentTime = Number(el.seek.value) * (el.audio.duration || 0));
+el.songs.onchange = () => selectSong(el.songs.value, true);
+el.scenes.onchange = () => void api.patchParams({ scene: el.scenes.value }).catch((e) => toast(String(e)));
+el.offset.oninput = () => {
+  player.offset = Number(el.offset.value);
+  el.offsetValue.textContent = `${player.offset.toFixed(2)} s`;
+};
+el.full.onclick = () => (document.fullscreenElement ? void document.exitFullscreen() : void document.documentElement.requestFullscreen());
+el.panelToggle.onclick = () => (el.panel.hidden = !el.panel.hidden);
+
+const upload = async (file: File) => {
+  toast(`uploading ${file.name}…`);
+  try {
+    const info = await api.upload(file);
+    await refreshSongs();
+    toast(`${file.name} added; analysing`);
+    selectSong(info.id, false);
+  } catch (e) {
+    toast(`${file.name}: ${e instanceof Error ? e.message : e}`);
+  }
+};
+el.upload.onchange = () => el.upload.files?.[0] && void upload(el.upload.files[0]);
+window.ondragover = (e) => {
+  e.preventDefault();
+  el.dropHint.hidden = false;
+};
+window.ondragleave = () => (el.dropHint.hidden = true);
+window.ondrop = (e) => {
+  e.preventDefault();
+  el.dropHint.hidden = true;
+  const f = e.dataTransfer?.files?.[0];
+  if (f) void upload(f);
+};
+
+el.mic.onclick = async () => {
+  if (stopMic) {
+    stopMic();
+    stopMic = undefined;
+    socket.send({ type: 'live_stop' });
+    el.mic.classList.remove('on');
+    return;
+  }
+  try {
+    const mic = await startMic((pcm) => socket.sendPcm(pcm));
+    el.audio.pause();
+    socket.frames.clear();
+    socket.send({ type: 'live_start', sample_rate: mic.sampleRate });
+    stopMic = mic.stop;
+    el.mic.classList.add('on');
+  } catch (e) {
+    toast(`microphone: ${e instanceof Error ? e.message : e}`);
+  }
+};
+el.fpga.onclick = () => {
+  if (stopFpga) {
+    stopFpga();
+    stopFpga = undefined;
+    el.fpgaView.hidden = true;
+  } else {
+    el.fpgaView.hidden = false;
+    stopFpga = startFpgaView(params?.scene ?? 'box', el.fpgaCanvas, el.fpgaStats);
+  }
+};
+
+window.onkeydown = (e) => {
+  if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
+  const scenes = catalog.scenes.map((s) => s.name);
+  const i = scenes.indexOf(params?.scene ?? '');
+  if (e.key === ' ') togglePlay();
+  else if (e.key === 'ArrowRight') el.audio.currentTime += 5;
+  else if (e.key === 'ArrowLeft') el.audio.currentTime = Math.max(0, el.audio.currentTime - 5);
+  else if (e.key === 'f') el.full.click();
+  else if (e.key === 'p') el.panelToggle.click();
+  else if (e.key === 'm') el.mic.click();
+  else if (e.key === 'g') el.fpga.click();
+  else if (e.key === 's' && scenes.length) void api.patchParams({ scene: scenes[(i + 1) % scenes.length] });
+  else if (/^[1-9]$/.test(e.key) && scenes[Number(e.key) - 1]) void api.patchParams({ scene: scenes[Number(e.key) - 1] });
+  else return;
+  e.preventDefault();
+};
+
+// Start-up: catalog and songs first, the GPU in parallel; a missing GPU still leaves the UI.
+const [cat, list] = await Promise.all([api.scenes(), api.songs()]);
+catalog = cat;
+songs = list;
+params = await api.params();
+renderSongs(songs, 'demo');
+showParams();
+selectSong('demo', false);
+try {
+  renderer = await createRenderer(await initGpu(el.view, (why) => showGpuError(why)), el.view, catalog);
+} catch (e) {
+  showGpuError(e instanceof Error ? e.message : String(e));
+}
+
+let fpsCount = 0;
+let fpsShown = 0;
+let fpsSince = performance.now();
+const loop = (now: number) => {
+  player.tick(now);
+  const frame = socket.frames.at(player.displayTime());
+  if (frame) {
+    if (renderer) renderer.draw(frame);
+    drawSpectrum(frame);
+    fpsCount++;
+    if (now - fpsSince > 1000) {
+      fpsShown = (fpsCount * 1000) / (now - fpsSince);
+      fpsCount = 0;
+      fpsSince = now;
+    }
+    updateReadouts(frame, el.audio.duration, fpsShown, socket.lagMs);
+  }
+  requestAnimationFrame(loop);
+};
+requestAnimationFrame(loop);
+
+// Hooks for the browser test (tests/browser.test.ts) and for people poking in the console.
+Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, selectSong, refreshSongs } });

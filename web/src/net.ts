@@ -1,0 +1,77 @@
+// The WebSocket client of /api/ws: reconnects, keeps the newest frames in a FrameBuffer,
+// and reports the audio clock (`position`) so the server's frames follow playback.
+
+import { FrameBuffer } from './framebuffer';
+import type { ParamFrame, ParamsView, ServerMsg } from './types';
+
+export interface NetEvents {
+  onParams(p: ParamsView): void;
+  onProgress(song: string, progress: number, status: string): void;
+  onError(code: string, message: string): void;
+  onStatus(connected: boolean): void;
+}
+
+export class FrameSocket {
+  readonly frames = new FrameBuffer<ParamFrame>();
+  private ws?: WebSocket;
+  private pending: string[] = [];
+  /** Receipt lag of the last frames in ms (server send stamp to arrival). */
+  lagMs = 0;
+  framesReceived = 0;
+  live = false;
+
+  constructor(private readonly url: string, private readonly ev: NetEvents) {
+    this.connect();
+  }
+
+  private connect(): void {
+    const ws = new WebSocket(this.url);
+    ws.binaryType = 'arraybuffer';
+    ws.onopen = () => {
+      this.ev.onStatus(true);
+      ws.send(JSON.stringify({ type: 'hello', v: 1, client: 'page' }));
+      for (const m of this.pending) ws.send(m);
+      this.pending = [];
+    };
+    ws.onclose = () => {
+      this.ev.onStatus(false);
+      setTimeout(() => this.connect(), 1000);
+    };
+    ws.onmessage = (e) => {
+      if (typeof e.data !== 'string') return;
+      const msg = JSON.parse(e.data) as ServerMsg;
+      switch (msg.type) {
+        case 'frame':
+          this.framesReceived++;
+          this.lagMs = Date.now() - msg.sent_at_ms;
+          this.frames.push(msg.frame);
+          break;
+        case 'params_changed':
+          this.ev.onParams(msg.params);
+          break;
+        case 'analysis_progress':
+          this.ev.onProgress(msg.song, msg.progress, msg.status);
+          break;
+        case 'error':
+          this.ev.onError(msg.code, msg.message);
+          break;
+      }
+    };
+    this.ws = ws;
+  }
+
+  send(msg: object): void {
+    const text = JSON.stringify(msg);
+    if (this.ws && this.ws.readyState === WebSocket.OPEN) this.ws.send(text);
+    else this.pending.push(text);
+  }
+
+  sendPcm(samples: Float32Array): void {
+    if (this.ws && this.ws.readyState === WebSocket.OPEN) this.ws.send(samples.buffer.slice(samples.byteOffset, samples.byteOffset + samples.byteLength));
+  }
+
+  play(song: string, position: number): void {
+    this.frames.clear();
+    this.send({ type: 'play', song, position });
+  }
+}
