@@ -1,6 +1,6 @@
 // Vite builds the page from web/ into web/dist; the shaders are imported from ../shaders
 // as text, so the page and the Rust renderer compose the very same files.
-import { defineConfig } from 'vite';
+import { defineConfig } from 'vitest/config';
 import { fileURLToPath } from 'node:url';
 
 const here = fileURLToPath(new URL('.', import.meta.url));

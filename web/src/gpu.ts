@@ -23,7 +23,8 @@ export async function initGpu(canvas: HTMLCanvasElement, onFatal: (why: string) 
   });
   const context = canvas.getContext('webgpu');
   if (!context) throw new Error('canvas.getContext("webgpu") returned null.');
-  const format = navigator.gpu.getPreferredCanvasFormat();
+  // rgba8unorm (always allowed for canvases) so the tone-mapped rgba8 image copies straight in.
+  const format: GPUTextureFormat = 'rgba8unorm';
   context.configure({ device, format, alphaMode: 'opaque', usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_DST });
   const info = adapter.info;
   return { device, context, format, adapterInfo: `${info?.vendor ?? ''} ${info?.architecture ?? ''} ${info?.description ?? ''}`.trim() };

@@ -163,9 +163,10 @@ let fpsShown = 0;
 let fpsSince = performance.now();
 const loop = (now: number) => {
   player.tick(now);
-  const frame = socket.frames.at(player.displayTime());
-  if (frame) {
-    if (renderer) renderer.draw(frame);
+  const d = socket.frames.at(player.displayTime());
+  if (d) {
+    const frame = d.frame;
+    if (renderer) renderer.draw(frame, d.globals);
     drawSpectrum(frame);
     fpsCount++;
     if (now - fpsSince > 1000) {

@@ -4,6 +4,14 @@
 import { FrameBuffer } from './framebuffer';
 import type { ParamFrame, ParamsView, ServerMsg } from './types';
 
+/** A frame as drawn: the ParamFrame and the uniform block the server packed for it. */
+export interface Drawable {
+  time: number;
+  index: number;
+  frame: ParamFrame;
+  globals: number[];
+}
+
 export interface NetEvents {
   onParams(p: ParamsView): void;
   onProgress(song: string, progress: number, status: string): void;
@@ -12,7 +20,7 @@ export interface NetEvents {
 }
 
 export class FrameSocket {
-  readonly frames = new FrameBuffer<ParamFrame>();
+  readonly frames = new FrameBuffer<Drawable>();
   private ws?: WebSocket;
   private pending: string[] = [];
   /** Receipt lag of the last frames in ms (server send stamp to arrival). */
@@ -44,7 +52,7 @@ export class FrameSocket {
         case 'frame':
           this.framesReceived++;
           this.lagMs = Date.now() - msg.sent_at_ms;
-          this.frames.push(msg.frame);
+          this.frames.push({ time: msg.frame.time, index: msg.frame.index, frame: msg.frame, globals: msg.globals });
           break;
         case 'params_changed':
           this.ev.onParams(msg.params);

@@ -34,7 +34,7 @@ export interface ParamsView {
 
 export type ServerMsg =
   | { type: 'hello'; v: number; server: string; fps: number; frame_version: number }
-  | { type: 'frame'; song: string; playing: boolean; sent_at_ms: number; frame: ParamFrame }
+  | { type: 'frame'; song: string; playing: boolean; sent_at_ms: number; globals: number[]; frame: ParamFrame }
   | { type: 'params_changed'; params: ParamsView }
   | { type: 'analysis_progress'; song: string; progress: number; status: string }
   | { type: 'error'; code: string; message: string };

@@ -35,7 +35,10 @@ pub enum ServerMsg<'a> {
     Hello { v: u32, server: &'static str, fps: f32, frame_version: u32 },
     /// One ParamFrame, stamped in song time (`frame.time`); `sent_at_ms` is the server's
     /// wall clock (ms since the Unix epoch) when the frame left, for lag measurements.
-    Frame { song: &'a str, playing: bool, sent_at_ms: f64, frame: &'a ParamFrame },
+    /// `globals` is the WGSL uniform block packed for this frame by `render::uniforms`
+    /// (for a 1x1 target: the page fills in its own resolution and pixel angle), so the page
+    /// and the headless renderer feed the shaders identical numbers.
+    Frame { song: &'a str, playing: bool, sent_at_ms: f64, globals: &'a [f32], frame: &'a ParamFrame },
     ParamsChanged { params: &'a super::params::ParamsView },
     AnalysisProgress { song: &'a str, progress: f32, status: &'a str },
     Error { code: &'a str, message: &'a str },

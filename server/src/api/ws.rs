@@ -13,6 +13,9 @@ use super::protocol::{ClientMsg, ServerMsg, PROTOCOL_VERSION};
 use super::AppState;
 use crate::frame::ParamFrame;
 use crate::pipeline::LivePipeline;
+use crate::render::uniforms::Globals;
+use crate::render::RenderOptions;
+use bytemuck::Zeroable;
 use crate::rig::Rig;
 use axum::extract::ws::{Message, Utf8Bytes, WebSocket, WebSocketUpgrade};
 use axum::extract::State;
@@ -107,7 +110,12 @@ impl Session {
             }
         };
         self.rig.resolve(&mut frame, &self.overrides);
-        let text = to_text(&ServerMsg::Frame { song: &song, playing, sent_at_ms: now_ms(), frame: &frame });
+        let globals = match crate::scene::catalog().get(&frame.scene) {
+            Some(def) => Globals::new(&frame, def, 1, 1, &RenderOptions::default()),
+            None => Globals::zeroed(),
+        };
+        let floats: &[f32] = bytemuck::cast_slice(globals.as_bytes());
+        let text = to_text(&ServerMsg::Frame { song: &song, playing, sent_at_ms: now_ms(), globals: floats, frame: &frame });
         self.st.latest_frame.send_replace(Arc::new(frame));
         self.frames.send_replace(Some(text));
     }

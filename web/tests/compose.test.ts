@@ -1,0 +1,24 @@
+// The page composes each pass from shaders/manifest.json exactly as the Rust renderer does
+// (server/src/render/shaders.rs): every named file exists and the scene slot is filled.
+import { describe, expect, it } from 'vitest';
+import { readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
+import manifest from '../../shaders/manifest.json';
+import catalog from '../../shaders/scenes/catalog.json';
+
+const shaders = resolve(__dirname, '../../shaders');
+
+describe('shader composition', () => {
+  it('every pass of every scene composes from existing files with the scene slot replaced', async () => {
+    // renderer.ts uses import.meta.glob, which vitest resolves like vite does.
+    const { composeWgsl } = await import('../src/renderer');
+    for (const pass of manifest.passes) {
+      for (const scene of pass.per_scene ? catalog.scenes : [undefined]) {
+        const wgsl = composeWgsl(pass as never, scene?.file);
+        const expected = pass.files.map((f) => readFileSync(resolve(shaders, f === manifest.scene_slot ? scene!.file : f), 'utf8')).join('\n');
+        expect(wgsl).toBe(expected);
+        expect(wgsl).toContain(`fn ${pass.entry}`);
+      }
+    }
+  });
+});
