@@ -2,6 +2,11 @@
 
 use clap::{Parser, Subcommand};
 
+mod bench;
+mod bench_render;
+mod render;
+mod scenes;
+
 #[derive(Parser, Debug)]
 #[command(name = "raybeat", version, about = "Music-driven ray-marched visuals: analysis, rendering, live server, FPGA model")]
 pub struct Cli {
@@ -11,8 +16,18 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Render a frame, a PNG sequence or an mp4 of a scene driven by a song.
+    Render(render::RenderArgs),
+    /// List the scene catalog.
+    Scenes(scenes::ScenesArgs),
+    /// Benchmarks (print tables).
+    Bench(bench::Bench),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {}
+    match cli.command {
+        Command::Render(a) => render::run(a),
+        Command::Scenes(a) => scenes::run(a),
+        Command::Bench(a) => bench::run(a),
+    }
 }

@@ -1,0 +1,217 @@
+//! `raybeat render`: one frame (PNG), a PNG sequence (DIR/) or an mp4 (via ffmpeg, with the
+//! song's audio) of a scene, each frame taken from the Analyzer's output at its song time
+//! and resolved by the scene's rig.
+
+use anyhow::Context;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use raybeat::render::{compare, gpu, video, RenderOptions, Renderer};
+use raybeat::rig::Rig;
+use raybeat::scene::catalog;
+use raybeat::{Error, ParamFrame};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Scene name (see `raybeat scenes`).
+    #[arg(long, default_value = "menger")]
+    pub scene: String,
+    /// Song time of a single frame, seconds.
+    #[arg(long, default_value_t = 0.0)]
+    pub time: f64,
+    /// Audio file to analyse (wav, mp3, flac, ogg, ...).
+    #[arg(long, conflicts_with = "demo")]
+    pub song: Option<PathBuf>,
+    /// Use the built-in demo song.
+    #[arg(long)]
+    pub demo: bool,
+    /// Output size WxH.
+    #[arg(long, default_value = "1280x720")]
+    pub size: String,
+    /// Frames per second of a sequence or video.
+    #[arg(long, default_value_t = 30)]
+    pub fps: u32,
+    /// Start and length (seconds) of a sequence or video; default the whole song.
+    #[arg(long, default_value_t = 0.0)]
+    pub start: f64,
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// frame.png (one frame), DIR/ (PNG sequence) or video.mp4.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Parameter override name=value (repeatable).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
+    /// Disable the cone prepass.
+    #[arg(long)]
+    pub no_cone: bool,
+}
+
+/// Seconds of frames the rig is run over before a single frame, so smoothing is settled.
+const WARMUP_S: f64 = 2.0;
+
+// TEMPORARY until branch audio is merged: the analysis type.
+struct SongAnalysis { frames: Vec<ParamFrame>, duration_s: f64 }
+struct Song {
+    analysis: SongAnalysis,
+    fps: f32,
+    /// WAV bytes of the audio, for muxing into the video.
+    wav: Vec<u8>,
+}
+
+impl Song {
+    fn duration(&self) -> f64 {
+        self.analysis.duration_s
+    }
+
+    /// The analysis frame for song time t: frames[floor(t * fps)], clamped to the song.
+    fn frame_at(&self, t: f64) -> ParamFrame {
+        let n = self.analysis.frames.len();
+        if n == 0 {
+            return ParamFrame::silent(t);
+        }
+        let i = ((t.max(0.0) * self.fps as f64).floor() as usize).min(n - 1);
+        self.analysis.frames[i].clone()
+    }
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), Error> {
+    let bad = || Error::bad_input("--size", format!("{s:?} is not WxH (e.g. 1280x720)"));
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if w == 0 || h == 0 || w > raybeat::render::MAX_SIZE || h > raybeat::render::MAX_SIZE {
+        return Err(Error::bad_input("--size", format!("{w}x{h}: each side must be 1..={}", raybeat::render::MAX_SIZE)));
+    }
+    Ok((w, h))
+}
+
+fn parse_overrides(items: &[String], rig: &Rig) -> Result<BTreeMap<String, f32>, Error> {
+    let mut out = BTreeMap::new();
+    for it in items {
+        let (k, v) = it.split_once('=').ok_or_else(|| Error::bad_input("--param", format!("{it:?} is not NAME=VALUE")))?;
+        let v: f32 = v.trim().parse().map_err(|_| Error::bad_input(format!("--param {k}"), format!("{v:?} is not a number")))?;
+        rig.validate_override(k.trim(), v)?;
+        out.insert(k.trim().to_string(), v);
+    }
+    Ok(out)
+}
+
+fn load_song(args: &RenderArgs) -> anyhow::Result<Option<Song>> {
+    if args.song.is_some() || args.demo {
+        return Err(Error::Unavailable("TEMPORARY: audio analysis not merged yet".into()).into());
+    }
+    Ok(None)
+}
+
+enum Output {
+    Png(PathBuf),
+    Sequence(PathBuf),
+    Mp4(PathBuf),
+}
+
+fn classify(out: &Path) -> Result<Output, Error> {
+    let s = out.to_string_lossy();
+    let ext = out.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if s.ends_with('/') || out.is_dir() {
+        Ok(Output::Sequence(out.to_path_buf()))
+    } else if ext.as_deref() == Some("png") {
+        Ok(Output::Png(out.to_path_buf()))
+    } else if ext.as_deref() == Some("mp4") {
+        Ok(Output::Mp4(out.to_path_buf()))
+    } else {
+        Err(Error::bad_input("--out", format!("{s:?}: use frame.png, DIR/ (PNG sequence) or video.mp4")))
+    }
+}
+
+pub fn run(args: RenderArgs) -> anyhow::Result<()> {
+    let def = catalog().require(&args.scene)?;
+    let (w, h) = parse_size(&args.size)?;
+    let output = classify(&args.out)?;
+    if !(args.time.is_finite() && args.time >= 0.0) {
+        return Err(Error::bad_input("--time", "must be a finite time >= 0 seconds").into());
+    }
+    if args.fps == 0 || args.fps > 240 {
+        return Err(Error::bad_input("--fps", "must be 1..=240").into());
+    }
+    let mut rig = Rig::for_scene(def);
+    let overrides = parse_overrides(&args.params, &rig)?;
+    if matches!(output, Output::Mp4(_)) {
+        video::check_ffmpeg()?;
+    }
+    let song = load_song(&args)?;
+    let opts = RenderOptions { cone: !args.no_cone, ..Default::default() };
+    let (device, queue) = gpu::headless_device()?;
+    let mut renderer = Renderer::new(device, queue);
+    let frame_at = |t: f64| song.as_ref().map(|s| s.frame_at(t)).unwrap_or_else(|| ParamFrame::silent(t));
+
+    if let Output::Png(path) = &output {
+        let mut t = (args.time - WARMUP_S).max(0.0);
+        let step = 1.0 / 60.0;
+        while t < args.time {
+            rig.resolve(&mut frame_at(t), &overrides);
+            t += step;
+        }
+        let mut f = frame_at(args.time);
+        rig.resolve(&mut f, &overrides);
+        let img = renderer.render(&def.name, &f, w, h, &opts)?;
+        compare::write_png(path, w, h, &img.rgba)?;
+        eprintln!("wrote {} ({w}x{h}, scene {}, t = {:.3} s)", path.display(), def.name, args.time);
+        return Ok(());
+    }
+
+    let total = match (&song, args.duration) {
+        (_, Some(d)) if d.is_finite() && d > 0.0 => d,
+        (_, Some(_)) => return Err(Error::bad_input("--duration", "must be > 0 seconds").into()),
+        (Some(s), None) => (s.duration() - args.start).max(0.0),
+        (None, None) => return Err(Error::bad_input("--song", "a sequence or video needs --song FILE, --demo or --duration").into()),
+    };
+    let n = (total * args.fps as f64).round().max(1.0) as u64;
+    let bar = ProgressBar::new(n);
+    bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {pos}/{len} frames, eta {eta}").expect("static template"));
+    bar.set_message(format!("rendering {}", def.name));
+
+    let tmp_wav = std::env::temp_dir().join(format!("raybeat-audio-{}.wav", std::process::id()));
+    let mut sink = match &output {
+        Output::Sequence(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+            None
+        }
+        Output::Mp4(path) => {
+            let audio = match &song {
+                Some(s) => {
+                    std::fs::write(&tmp_wav, &s.wav).map_err(|e| Error::io(&tmp_wav, e))?;
+                    Some(tmp_wav.as_path())
+                }
+                None => None,
+            };
+            // Mux only the rendered span of the audio: video starts at --start.
+            if args.start > 0.0 && audio.is_some() {
+                eprintln!("note: --start > 0 muxes the song from its beginning; trim with ffmpeg -ss if needed");
+            }
+            Some(video::FfmpegWriter::start(path, w, h, args.fps, audio)?)
+        }
+        Output::Png(_) => unreachable!("handled above"),
+    };
+    for i in 0..n {
+        let t = args.start + i as f64 / args.fps as f64;
+        let mut f = frame_at(t);
+        rig.resolve(&mut f, &overrides);
+        let img = renderer.render(&def.name, &f, w, h, &opts).with_context(|| format!("frame {i} (t = {t:.3} s)"))?;
+        match (&output, sink.as_mut()) {
+            (Output::Sequence(dir), _) => compare::write_png(&dir.join(format!("frame_{i:06}.png")), w, h, &img.rgba)?,
+            (_, Some(writer)) => writer.write_frame(&img.rgba)?,
+            _ => unreachable!("sink exists for video"),
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if let Some(writer) = sink {
+        let r = writer.finish();
+        let _ = std::fs::remove_file(&tmp_wav);
+        r?;
+    }
+    eprintln!("wrote {} frames of {} at {w}x{h}, {} fps to {}", n, def.name, args.fps, args.out.display());
+    Ok(())
+}

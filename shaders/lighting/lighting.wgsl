@@ -1,0 +1,152 @@
+// Lighting: soft shadows, ambient occlusion, Blinn-Phong for two lights, emission, distance
+// fog, glow from near misses, and reflections up to N bounces blended by reflectivity.
+
+// Soft shadow towards a directional light: penumbra from the smallest d/t ratio along the
+// shadow ray (k = softness, larger = harder), with the triangulated estimate that avoids
+// banding. Steps are relaxed like the primary march.
+fn soft_shadow(ro: vec3<f32>, rd: vec3<f32>, tmin: f32, tmax: f32, k: f32) -> f32 {
+    var res = 1.0;
+    var t = tmin;
+    var prev_d = 1e10;
+    for (var i = 0u; i < 48u; i = i + 1u) {
+        let d = map(ro + rd * t);
+        if (d < 1e-4) {
+            return 0.0;
+        }
+        let y = d * d / (2.0 * prev_d);
+        let e = sqrt(max(d * d - y * y, 0.0));
+        res = min(res, k * e / max(t - y, 1e-4));
+        prev_d = d;
+        t = t + clamp(d * globals.march.w, 0.01, 0.5);
+        if (t > tmax) {
+            break;
+        }
+    }
+    return clamp(res, 0.0, 1.0);
+}
+
+// Ambient occlusion from 5 samples along the normal (0 fully occluded, 1 open).
+fn ambient_occlusion(p: vec3<f32>, n: vec3<f32>) -> f32 {
+    var occ = 0.0;
+    var w = 1.0;
+    for (var i = 1u; i <= 5u; i = i + 1u) {
+        let h = 0.02 + 0.08 * f32(i);
+        let d = map(p + n * h);
+        occ = occ + (h - d) * w;
+        w = w * 0.7;
+    }
+    return clamp(1.0 - 2.5 * occ, 0.0, 1.0);
+}
+
+fn light_term(p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material, light: vec4<f32>, color: vec4<f32>, shadows: bool) -> vec3<f32> {
+    if (light.w <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    var l = light.xyz;
+    var atten = 1.0;
+    let headlight = color.w > 0.5;
+    if (headlight) {
+        let to_eye = globals.cam_eye.xyz - p;
+        let dist = length(to_eye);
+        l = safe_normalize(to_eye, n);
+        atten = 1.0 / (1.0 + 0.02 * dist * dist);
+    }
+    let ndl = max(dot(n, l), 0.0);
+    if (ndl <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    var sh = 1.0;
+    if (shadows && !headlight && globals.shading.y > 0.5) {
+        g_category = STAT_SHADOW;
+        sh = soft_shadow(p + n * 0.01, l, 0.02, 20.0, globals.shading.w);
+    }
+    let hv = safe_normalize(l + v, n);
+    let spec = m.specular * pow(max(dot(n, hv), 0.0), 32.0);
+    return color.rgb * light.w * atten * sh * (m.albedo * ndl + vec3<f32>(spec) * ndl);
+}
+
+// Direct lighting of one surface point (no reflections).
+fn shade_point(p: vec3<f32>, n: vec3<f32>, rd: vec3<f32>, m: Material, shadows: bool) -> vec3<f32> {
+    var ao = 1.0;
+    if (globals.shading.z > 0.5) {
+        let saved = g_category;
+        g_category = STAT_AO;
+        ao = ambient_occlusion(p, n);
+        g_category = saved;
+    }
+    let saved = g_category;
+    let v = -rd;
+    let sky_amb = 0.5 + 0.5 * n.y;
+    var col = m.albedo * (0.06 + 0.1 * sky_amb) * ao;
+    col = col + light_term(p, n, v, m, globals.light0, globals.light0_color, shadows) * mix(0.5, 1.0, ao);
+    col = col + light_term(p, n, v, m, globals.light1, globals.light1_color, shadows) * mix(0.5, 1.0, ao);
+    g_category = saved;
+    return col + m.emission;
+}
+
+fn apply_fog(col: vec3<f32>, t: f32) -> vec3<f32> {
+    if (globals.channels.w < 0.5 || globals.fog.w <= 0.0) {
+        return col;
+    }
+    let f = 1.0 - exp(-globals.fog.w * t);
+    return mix(col, globals.fog.rgb, f);
+}
+
+// Background seen by a ray that escaped: the scene's sky, fogged as if at the far plane.
+fn background(rd: vec3<f32>) -> vec3<f32> {
+    return apply_fog(scene_sky(rd), globals.march.z);
+}
+
+// Radiance along a primary ray (rgb) and the primary hit distance (w, -1 for a miss).
+fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
+    let max_steps = u32(globals.march.x);
+    let max_dist = globals.march.z;
+    g_category = STAT_PRIMARY;
+    let h = march_ray(ray.origin, ray.dir, t_start, max_steps, max_dist);
+    if (!h.hit) {
+        // Glow from near misses: strongest where the ray passed within a few pixels.
+        let g = exp(-max(h.min_ratio, 0.0) / max(globals.glow.w, 1e-3));
+        return vec4<f32>(background(ray.dir) + globals.glow.rgb * g, -1.0);
+    }
+    g_counts[STAT_HITS] += 1u;
+    var p = ray.origin + ray.dir * h.t;
+    let fp = footprint(h.t);
+    g_category = STAT_NORMAL;
+    var n = calc_normal(p, 0.5 * fp);
+    var m = scene_material(p, n, fp);
+    var col = apply_fog(shade_point(p, n, ray.dir, m, true), h.t);
+
+    // Reflections: each bounce is blended in by the reflectivity of the surface it left.
+    var weight = m.reflectivity;
+    var rd = ray.dir;
+    var travelled = h.t;
+    let bounces = u32(globals.shading.x);
+    var acc = col;
+    var throughput = 1.0;
+    for (var b = 0u; b < bounces; b = b + 1u) {
+        if (weight <= 0.01) {
+            break;
+        }
+        g_category = STAT_REFLECTION;
+        rd = reflect(rd, n);
+        let start = p + n * (2.0 * globals.march.y * fp + 1e-3);
+        let rh = march_ray(start, rd, 0.0, max_steps / 2u, max_dist);
+        var rc: vec3<f32>;
+        if (rh.hit) {
+            p = start + rd * rh.t;
+            travelled = travelled + rh.t;
+            let rfp = footprint(travelled);
+            n = calc_normal(p, 0.5 * rfp);
+            let rm = scene_material(p, n, rfp);
+            rc = apply_fog(shade_point(p, n, rd, rm, false), travelled);
+            acc = mix(acc, rc, throughput * weight);
+            throughput = throughput * weight;
+            weight = rm.reflectivity;
+        } else {
+            rc = background(rd);
+            acc = mix(acc, rc, throughput * weight);
+            break;
+        }
+    }
+    return vec4<f32>(acc, h.t);
+}

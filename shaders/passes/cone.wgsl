@@ -1,0 +1,49 @@
+// Cone prepass: one cone per tile of K x K pixels (K = globals.cone.x). The cone's axis is
+// the ray through the tile centre; its half-angle covers the tile's corners. A ray of the
+// tile at distance t along itself lies within t*s of the axis point at the same t (s = the
+// tangent-plane radius of the tile, an upper bound of the angle), so the empty ball of radius
+// d around the axis point covers every ray of the tile over [t - a, t + a] when
+// a + (t + a) s <= d: stepping by a = (d - t s) / (1 + s) backs off by the cone radius at each
+// step and keeps [0, t] empty for every pixel of the tile. Marching stops when d falls below
+// stop_factor * radius; the stored start distance is conservative. An escaped cone stores
+// the far plane (every ray of the tile escapes too), never 0.
+
+@group(0) @binding(1) var<storage, read_write> cone_out: array<f32>;
+
+@compute @workgroup_size(8, 8, 1)
+fn cone_main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation_index) li: u32) {
+    let tile = max(u32(globals.cone.x), 1u);
+    let w = u32(globals.resolution.x);
+    let h = u32(globals.resolution.y);
+    let tiles_x = (w + tile - 1u) / tile;
+    let tiles_y = (h + tile - 1u) / tile;
+    if (gid.x < tiles_x && gid.y < tiles_y) {
+        g_category = STAT_CONE;
+        let x0 = f32(gid.x * tile);
+        let y0 = f32(gid.y * tile);
+        let x1 = f32(min((gid.x + 1u) * tile, w));
+        let y1 = f32(min((gid.y + 1u) * tile, h));
+        let centre = vec2<f32>(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let half_extent = 0.5 * max(x1 - x0, y1 - y0);
+        let s = globals.cam_up.w * half_extent * 1.41421356;
+        let ray = camera_ray(centre);
+        let max_dist = globals.march.z;
+        let step_scale = globals.march.w;
+        let stop = globals.cone.w;
+        var t = 0.0;
+        for (var i = 0u; i < u32(globals.cone.z); i = i + 1u) {
+            let d = map(ray.origin + ray.dir * t) * step_scale;
+            let r = t * s;
+            if (d < stop * r + 1e-4) {
+                break;
+            }
+            t = t + (d - r) / (1.0 + s);
+            if (t > max_dist) {
+                t = max_dist;
+                break;
+            }
+        }
+        cone_out[gid.y * tiles_x + gid.x] = max(t, 0.0);
+    }
+    flush_counts(li);
+}
