@@ -151,5 +151,5 @@ pub async fn health() -> Json<serde_json::Value> {
 /// The scene catalog, as `shaders/scenes/catalog.json` declares it.
 #[utoipa::path(get, path = "/api/scenes", responses((status = 200, description = "the scene catalog")))]
 pub async fn scenes(State(_st): State<AppState>) -> Json<serde_json::Value> {
-    Json(crate::scene::catalog_json())
+    Json(crate::scene::catalog_json().clone())
 }

@@ -2,7 +2,12 @@
 
 use clap::{Parser, Subcommand};
 
-pub mod serve;
+mod bench;
+mod bench_render;
+mod bench_server;
+mod render;
+mod scenes;
+mod serve;
 
 #[derive(Parser, Debug)]
 #[command(name = "raybeat", version, about = "Music-driven ray-marched visuals: analysis, rendering, live server, FPGA model")]
@@ -15,10 +20,19 @@ pub struct Cli {
 pub enum Command {
     /// Run the live visualiser server (REST + WebSocket + the page).
     Serve(serve::ServeArgs),
+    /// Render a frame, a PNG sequence or an mp4 of a scene driven by a song.
+    Render(render::RenderArgs),
+    /// List the scene catalog.
+    Scenes(scenes::ScenesArgs),
+    /// Benchmarks (print tables).
+    Bench(bench::Bench),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Serve(a) => serve::run(a),
+        Command::Render(a) => render::run(a),
+        Command::Scenes(a) => scenes::run(a),
+        Command::Bench(a) => bench::run(a),
     }
 }
