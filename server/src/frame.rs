@@ -132,7 +132,8 @@ pub struct ParamFrame {
     pub version: u32,
     /// Frame index since the start of the stream.
     pub index: u64,
-    /// Song time in seconds at the centre of this frame's interval.
+    /// Song time in seconds at the start of this frame's interval: frame k's `time` is
+    /// `k / fps`, so the frame for song time t is at index `floor(t * fps)`.
     pub time: f64,
     /// 64 log-spaced bands 20 Hz-16 kHz, 0..1 (mapping in docs/frame.md).
     pub bands: Vec<f32>,

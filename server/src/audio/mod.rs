@@ -1,1 +1,20 @@
-//! audio subsystem (see lib.rs for the map).
+//! audio subsystem: decode (symphonia), the demo song, spectrum, envelopes and transients,
+//! onsets, tempo and beat tracking, LFOs and sequencers, and the streaming [`analyzer::Analyzer`]
+//! that ties them into `ParamFrame`s. `score` holds the mir_eval-style evaluation and
+//! `midi_truth` reads ground truth from MIDI files.
+
+pub mod analyzer;
+pub mod beat;
+pub mod decode;
+pub mod demo;
+pub mod envelope;
+pub mod lfo;
+pub mod midi_truth;
+pub mod onset;
+pub mod score;
+pub mod spectrum;
+pub mod tempo;
+
+pub use analyzer::{analyze, Analyzer, AnalyzerConfig, SongAnalysis};
+pub use decode::{decode_bytes, decode_file, encode_wav_i16, DecodedAudio};
+pub use demo::{demo_song, DemoSong};

@@ -2,6 +2,10 @@
 
 use clap::{Parser, Subcommand};
 
+mod analyze;
+mod bench;
+mod bench_analysis;
+
 #[derive(Parser, Debug)]
 #[command(name = "raybeat", version, about = "Music-driven ray-marched visuals: analysis, rendering, live server, FPGA model")]
 pub struct Cli {
@@ -11,8 +15,18 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Analyse a song (or the built-in demo) and print a summary or JSON
+    Analyze(analyze::AnalyzeArgs),
+    /// Benchmarks that print a table
+    Bench {
+        #[command(subcommand)]
+        cmd: bench::BenchCommand,
+    },
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {}
+    match cli.command {
+        Command::Analyze(a) => analyze::run(a),
+        Command::Bench { cmd } => bench::run(cmd),
+    }
 }

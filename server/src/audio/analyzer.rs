@@ -1,0 +1,524 @@
+//! The streaming, causal `Analyzer`: interleaved samples in, `ParamFrame`s out.
+//!
+//! Everything is driven sample by sample from one counter, so the frames depend only on the
+//! samples, never on how they were chunked: a live stream pushed in 7-sample pieces and a
+//! whole file pushed at once give bit-identical frames. The offline [`analyze`] is exactly
+//! `new` + `push` + `finish`.
+//!
+//! Timing: frame `k` covers samples `[floor(k sr / fps), floor((k+1) sr / fps))`, its `time` is
+//! `k / fps` (the start of the interval) and it is emitted once the last of those samples has
+//! been pushed. Its spectrum is the `fft_size` samples ending at the end of the interval;
+//! beat phase, pulse and LFOs are evaluated at the end of the interval (the newest instant
+//! the analyzer has heard). Onsets and beats carry their own true times.
+
+use super::beat::{BeatConfig, BeatTracker};
+use super::decode::{validate_format, DecodedAudio};
+use super::envelope::{Envelope, Transient, TransientConfig};
+use super::lfo::{self, LfoConfig, SequencerConfig};
+use super::onset::{OnsetConfig, OnsetDetector};
+use super::spectrum::{amp_to_unit, BandMap, Spectrum};
+use super::tempo::{TempoConfig, TempoEstimator};
+use crate::frame::{Beat, Groups, ParamFrame, NUM_BANDS, WAVEFORM_POINTS};
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Band-group frequency ranges (Hz) for levels and hits: bass, mid, high, all.
+pub const GROUP_RANGES_HZ: [(f32, f32); 4] = [(20.0, 150.0), (150.0, 2000.0), (2000.0, 16_000.0), (20.0, 16_000.0)];
+
+/// Largest absolute sample value let through; beyond it samples are clamped (as are NaN/Inf,
+/// which become 0) so no arithmetic downstream can overflow.
+pub const SAMPLE_LIMIT: f32 = 16.0;
+
+/// Everything the analysis can be told. Unknown fields in JSON fall back to the defaults.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct AnalyzerConfig {
+    /// Frames per second of song time (1-1000).
+    pub fps: f32,
+    /// FFT size of the display spectrum: a power of two, 256-16384.
+    pub fft_size: usize,
+    /// A user-locked tempo (30-300 BPM); the beat phase is still tracked from the audio.
+    pub lock_bpm: Option<f32>,
+    /// Level envelopes' attack and release (seconds).
+    pub level_attack_s: f32,
+    pub level_release_s: f32,
+    pub transient: TransientConfig,
+    pub onset: OnsetConfig,
+    pub tempo: TempoConfig,
+    pub beat: BeatConfig,
+    pub lfos: Vec<LfoConfig>,
+    pub sequencers: Vec<SequencerConfig>,
+}
+
+impl Default for AnalyzerConfig {
+    fn default() -> Self {
+        AnalyzerConfig {
+            fps: 60.0,
+            fft_size: 2048,
+            lock_bpm: None,
+            level_attack_s: 0.01,
+            level_release_s: 0.2,
+            transient: TransientConfig::default(),
+            onset: OnsetConfig::default(),
+            tempo: TempoConfig::default(),
+            beat: BeatConfig::default(),
+            lfos: lfo::default_lfos(),
+            sequencers: lfo::default_sequencers(),
+        }
+    }
+}
+
+fn check_bpm(what: &str, bpm: f32) -> Result<()> {
+    if !(bpm.is_finite() && (30.0..=300.0).contains(&bpm)) {
+        return Err(Error::bad_input(what, format!("{bpm} BPM is outside 30-300")));
+    }
+    Ok(())
+}
+
+impl AnalyzerConfig {
+    /// Rejects settings the analysis cannot honour, naming the offending field.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.fps.is_finite() && (1.0..=1000.0).contains(&self.fps)) {
+            return Err(Error::bad_input("fps", format!("{} is outside 1-1000", self.fps)));
+        }
+        if !self.fft_size.is_power_of_two() || !(256..=16384).contains(&self.fft_size) {
+            return Err(Error::bad_input("fft_size", format!("{} is not a power of two in 256-16384", self.fft_size)));
+        }
+        if let Some(b) = self.lock_bpm {
+            check_bpm("lock_bpm", b)?;
+        }
+        let times = [self.level_attack_s, self.level_release_s, self.transient.out_attack_s, self.transient.out_decay_s];
+        if times.iter().any(|t| !t.is_finite() || *t < 0.0) {
+            return Err(Error::bad_input("envelope times", "must be finite and >= 0"));
+        }
+        let t = &self.tempo;
+        if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0) {
+            return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300 and memory_s > 0"));
+        }
+        for l in &self.lfos {
+            if !(l.period_bars.is_finite() && l.period_bars > 0.0 && l.min.is_finite() && l.max.is_finite()) {
+                return Err(Error::bad_input(format!("lfo {}", l.name), "period_bars must be > 0, range finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Per-frame accumulators, reset after each frame.
+struct FrameAcc {
+    sum_sq: [f64; 2],
+    wave: Vec<f32>,
+    onsets: Vec<f64>,
+    onset_strength: f32,
+    beats: Vec<f64>,
+}
+
+/// Streaming analyzer; memory is fixed at construction (bounded by the analysis windows).
+pub struct Analyzer {
+    cfg: AnalyzerConfig,
+    sample_rate: u32,
+    channels: u16,
+    ring: Vec<f32>,
+    total: u64,
+    carry: Vec<f32>,
+    onset: OnsetDetector,
+    next_hop_end: u64,
+    tempo: TempoEstimator,
+    beat: BeatTracker,
+    spectrum: Spectrum,
+    bands: BandMap,
+    group_bins: [(usize, usize); 4],
+    frame_index: u64,
+    frame_start: u64,
+    next_frame_end: u64,
+    acc: FrameAcc,
+    levels: [Envelope; 4],
+    stereo: [Envelope; 2],
+    hits: [Transient; 4],
+    beat_index: i64,
+    last_beat: Option<f64>,
+    seq_trigger: Vec<Option<f64>>,
+    lock_bpm: Option<f32>,
+    beat_log: Vec<f64>,
+    sanitised: u64,
+}
+
+/// Cap on beat times kept for [`Analyzer::take_beats`] when nobody drains them.
+const BEAT_LOG_CAP: usize = 4096;
+
+impl Analyzer {
+    pub fn new(sample_rate: u32, channels: u16, cfg: AnalyzerConfig) -> Result<Self> {
+        validate_format("stream", sample_rate, channels)?;
+        cfg.validate()?;
+        let onset = OnsetDetector::new(sample_rate, cfg.onset);
+        let ring_len = cfg.fft_size.max(onset.window()).next_power_of_two();
+        let hop = onset.hop();
+        let hop_s = hop as f64 / sample_rate as f64;
+        let tempo = TempoEstimator::new(1.0 / hop_s, cfg.tempo);
+        let beat = BeatTracker::new(hop_s, onset.time_offset_s(), 60.0 / cfg.tempo.min_bpm.min(30.0) as f64, cfg.beat);
+        let bin_hz = sample_rate as f32 / cfg.fft_size as f32;
+        let nyq_bin = cfg.fft_size / 2 + 1;
+        let group_bins = GROUP_RANGES_HZ.map(|(lo, hi)| {
+            let a = ((lo / bin_hz).ceil() as usize).min(nyq_bin);
+            let b = ((hi / bin_hz).ceil() as usize).clamp(a, nyq_bin);
+            (a, b)
+        });
+        let max_frame = (sample_rate as f64 / cfg.fps as f64).ceil() as usize + 1;
+        let env = Envelope::new(cfg.level_attack_s, cfg.level_release_s);
+        let mut a = Analyzer {
+            sample_rate,
+            channels,
+            ring: vec![0.0; ring_len],
+            total: 0,
+            carry: Vec::with_capacity(channels as usize),
+            next_hop_end: hop as u64,
+            onset,
+            tempo,
+            beat,
+            spectrum: Spectrum::new(cfg.fft_size),
+            bands: BandMap::new(sample_rate, cfg.fft_size),
+            group_bins,
+            frame_index: 0,
+            frame_start: 0,
+            next_frame_end: 0,
+            acc: FrameAcc {
+                sum_sq: [0.0; 2],
+                wave: Vec::with_capacity(max_frame),
+                onsets: Vec::new(),
+                onset_strength: 0.0,
+                beats: Vec::new(),
+            },
+            levels: [env; 4],
+            stereo: [env; 2],
+            hits: std::array::from_fn(|_| Transient::new(cfg.transient)),
+            beat_index: -1,
+            last_beat: None,
+            seq_trigger: vec![None; cfg.sequencers.len()],
+            lock_bpm: cfg.lock_bpm,
+            beat_log: Vec::new(),
+            sanitised: 0,
+            cfg,
+        };
+        a.next_frame_end = a.frame_boundary(1);
+        Ok(a)
+    }
+
+    fn frame_boundary(&self, k: u64) -> u64 {
+        (k as f64 * self.sample_rate as f64 / self.cfg.fps as f64).floor() as u64
+    }
+
+    pub fn config(&self) -> &AnalyzerConfig {
+        &self.cfg
+    }
+
+    pub fn sample_rate(&self) -> u32 {
+        self.sample_rate
+    }
+
+    /// Locks the tempo (None: estimate it from the audio again).
+    pub fn set_lock_bpm(&mut self, bpm: Option<f32>) {
+        // An out-of-range lock is ignored rather than poisoning the clock.
+        self.lock_bpm = bpm.filter(|b| check_bpm("lock_bpm", *b).is_ok());
+    }
+
+    /// Delay from a true onset to the sample at which the analyzer detects it. A frame carrying
+    /// it is complete at most one frame period (1/fps) later.
+    pub fn latency_s(&self) -> f64 {
+        self.onset.latency_s()
+    }
+
+    /// Number of NaN/Inf/out-of-range samples replaced so far.
+    pub fn sanitised_samples(&self) -> u64 {
+        self.sanitised
+    }
+
+    /// Beat times emitted since the last call (at most the newest 4096 are kept).
+    pub fn take_beats(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.beat_log)
+    }
+
+    /// Pushes interleaved samples (any length, not necessarily whole sample frames) and
+    /// returns the frames completed by them.
+    pub fn push(&mut self, interleaved: &[f32]) -> Vec<ParamFrame> {
+        let mut out = Vec::new();
+        let ch = self.channels as usize;
+        let mut rest = interleaved;
+        if !self.carry.is_empty() {
+            let need = ch - self.carry.len();
+            let take = need.min(rest.len());
+            self.carry.extend_from_slice(&rest[..take]);
+            rest = &rest[take..];
+            if self.carry.len() == ch {
+                let frame = std::mem::take(&mut self.carry);
+                self.sample_frame(&frame, &mut out);
+                self.carry = frame;
+                self.carry.clear();
+            }
+        }
+        let mut chunks = rest.chunks_exact(ch);
+        for f in &mut chunks {
+            self.sample_frame(f, &mut out);
+        }
+        self.carry.extend_from_slice(chunks.remainder());
+        out
+    }
+
+    /// Ends the stream: completes the current partial frame with silence and returns it
+    /// (an incomplete trailing sample frame is dropped).
+    pub fn finish(&mut self) -> Vec<ParamFrame> {
+        let mut out = Vec::new();
+        self.carry.clear();
+        if self.total > self.frame_start {
+            let zeros = vec![0.0f32; self.channels as usize];
+            while out.is_empty() {
+                self.sample_frame(&zeros, &mut out);
+            }
+        }
+        out
+    }
+
+    fn clean(&mut self, x: f32) -> f32 {
+        if x.is_finite() && x.abs() <= SAMPLE_LIMIT {
+            x
+        } else {
+            self.sanitised += 1;
+            if x.is_finite() {
+                x.clamp(-SAMPLE_LIMIT, SAMPLE_LIMIT)
+            } else {
+                0.0
+            }
+        }
+    }
+
+    fn sample_frame(&mut self, f: &[f32], out: &mut Vec<ParamFrame>) {
+        let (l, r, mono) = if f.len() == 1 {
+            let m = self.clean(f[0]);
+            (m, m, m)
+        } else {
+            let mut sum = 0.0f32;
+            let (mut l, mut r) = (0.0, 0.0);
+            for (i, &x) in f.iter().enumerate() {
+                let x = self.clean(x);
+                if i == 0 {
+                    l = x;
+                } else if i == 1 {
+                    r = x;
+                }
+                sum += x;
+            }
+            (l, r, sum / f.len() as f32)
+        };
+        let mask = self.ring.len() - 1;
+        self.ring[(self.total as usize) & mask] = mono;
+        self.total += 1;
+        self.acc.sum_sq[0] += (l as f64) * (l as f64);
+        self.acc.sum_sq[1] += (r as f64) * (r as f64);
+        self.acc.wave.push(mono);
+        if self.total == self.next_hop_end {
+            self.onset_hop();
+        }
+        if self.total == self.next_frame_end {
+            out.push(self.emit_frame());
+        }
+    }
+
+    /// Copies the newest `dst.len()` mono samples (oldest first) out of the ring.
+    fn copy_recent(ring: &[f32], total: u64, dst: &mut [f32]) {
+        let n = dst.len();
+        let mask = ring.len() - 1;
+        let start = total as usize + ring.len() - n;
+        for (i, d) in dst.iter_mut().enumerate() {
+            *d = ring[(start + i) & mask];
+        }
+    }
+
+    fn onset_hop(&mut self) {
+        self.next_hop_end += self.onset.hop() as u64;
+        Self::copy_recent(&self.ring, self.total, self.onset.input_mut());
+        let now = self.total as f64 / self.sample_rate as f64;
+        let step = self.onset.process(now);
+        if let Some(o) = step.onset {
+            self.acc.onsets.push(o.time);
+        }
+        self.acc.onset_strength = self.acc.onset_strength.max(step.above);
+        self.tempo.push(step.flux);
+        let bpm = self.lock_bpm.or(self.tempo.bpm);
+        if let Some(bt) = self.beat.step(step.flux, now, bpm) {
+            self.acc.beats.push(bt);
+            if self.beat_log.len() >= BEAT_LOG_CAP {
+                self.beat_log.remove(0);
+            }
+            self.beat_log.push(bt);
+        }
+    }
+
+    fn emit_frame(&mut self) -> ParamFrame {
+        let k = self.frame_index;
+        let n = (self.next_frame_end - self.frame_start) as usize;
+        let dt = n as f32 / self.sample_rate as f32;
+        let te = self.next_frame_end as f64 / self.sample_rate as f64;
+        let mut frame = ParamFrame::silent(k as f64 / self.cfg.fps as f64);
+        frame.index = k;
+
+        Self::copy_recent(&self.ring, self.total, self.spectrum.input_mut());
+        let mags = self.spectrum.compute();
+        self.bands.bands(mags, &mut frame.bands[..NUM_BANDS]);
+        let mut raw = [0.0f32; 4];
+        for (g, &(a, b)) in self.group_bins.iter().enumerate() {
+            // Sum of squared normalised magnitudes / 3 = mean square of the signal in the
+            // band (a Hann-windowed sine spreads 1.5 A^2 over its bins; its power is A^2/2).
+            let ss: f32 = mags[a..b].iter().map(|m| m * m).sum();
+            raw[g] = amp_to_unit((ss / 3.0).sqrt(), 0.0);
+        }
+        let mut lv = [0.0f32; 4];
+        let mut hv = [0.0f32; 4];
+        let mut hi = [0.0f32; 4];
+        for g in 0..4 {
+            lv[g] = self.levels[g].step(raw[g], dt);
+            hv[g] = self.hits[g].step(raw[g], dt);
+            hi[g] = self.hits[g].integral as f32;
+        }
+        frame.levels = Groups::from_array(lv);
+        frame.hits = Groups::from_array(hv);
+        frame.hit_integrals = Groups::from_array(hi);
+        for c in 0..2 {
+            let rms = (self.acc.sum_sq[c] / n.max(1) as f64).sqrt() as f32;
+            frame.stereo[c] = self.stereo[c].step(amp_to_unit(rms, 0.0), dt);
+        }
+        fill_waveform(&self.acc.wave, &mut frame.waveform[..WAVEFORM_POINTS]);
+
+        frame.onset = !self.acc.onsets.is_empty();
+        frame.onset_times = std::mem::take(&mut self.acc.onsets);
+        frame.onset_strength = self.acc.onset_strength;
+
+        let on_beat = !self.acc.beats.is_empty();
+        for &bt in &self.acc.beats {
+            self.beat_index += 1;
+            self.last_beat = Some(bt);
+            for (i, s) in self.cfg.sequencers.iter().enumerate() {
+                if lfo::sequencer_step_active(s, self.beat_index) {
+                    self.seq_trigger[i] = Some(bt);
+                }
+            }
+        }
+        self.acc.beats.clear();
+        let locked = self.lock_bpm.is_some();
+        let bpm = self.lock_bpm.or(self.tempo.bpm);
+        let period = self.beat.period_s.max(1e-3);
+        let (phase, pulse) = match self.last_beat {
+            Some(lb) => {
+                let since = (te - lb).max(0.0);
+                let ph = (since / period).min(0.9999) as f32;
+                let pulse = if on_beat { 1.0 } else { (-since / (0.25 * period)).exp() as f32 };
+                (ph, pulse)
+            }
+            None => (0.0, 0.0),
+        };
+        let bar_beat = if self.beat_index >= 0 { self.beat_index.rem_euclid(4) as f32 } else { 0.0 };
+        frame.beat = Beat {
+            bpm: bpm.unwrap_or(frame.beat.bpm),
+            confidence: if locked { 1.0 } else { self.tempo.confidence },
+            phase,
+            bar_phase: (bar_beat + phase) / 4.0,
+            index: self.beat_index,
+            pulse,
+            on_beat,
+            locked,
+        };
+        let beat_pos = if self.beat_index >= 0 { self.beat_index as f64 + phase as f64 } else { 0.0 };
+        for l in &self.cfg.lfos {
+            frame.lfos.insert(l.name.clone(), lfo::lfo_value(l, beat_pos));
+        }
+        for (i, s) in self.cfg.sequencers.iter().enumerate() {
+            let since = self.seq_trigger[i].map(|t| te - t);
+            frame.lfos.insert(s.name.clone(), lfo::sequencer_env(s, since));
+        }
+
+        self.acc.sum_sq = [0.0; 2];
+        self.acc.wave.clear();
+        self.acc.onset_strength = 0.0;
+        self.frame_index += 1;
+        self.frame_start = self.next_frame_end;
+        self.next_frame_end = self.frame_boundary(self.frame_index + 1);
+        frame
+    }
+}
+
+/// Peak-preserving downsample: each output point is the sample of largest magnitude in its
+/// slice of the frame (sign kept); with fewer samples than points, samples repeat.
+pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
+    let m = samples.len();
+    let p = out.len();
+    if m == 0 {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        return;
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        let a = i * m / p;
+        let b = ((i + 1) * m / p).max(a + 1).min(m);
+        let mut best = samples[a.min(m - 1)];
+        for &s in &samples[a.min(m - 1)..b] {
+            if s.abs() > best.abs() {
+                best = s;
+            }
+        }
+        *o = best.clamp(-1.0, 1.0);
+    }
+}
+
+/// The result of analysing a whole file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SongAnalysis {
+    pub frames: Vec<ParamFrame>,
+    pub beats: Vec<f64>,
+    pub onsets: Vec<f64>,
+    /// Song tempo: 60 / median inter-beat interval (the last estimate when under 2 beats).
+    pub tempo_bpm: f32,
+    /// Median tempo confidence over the frames that had an estimate.
+    pub confidence: f32,
+    pub duration_s: f64,
+    pub sample_rate: u32,
+    pub channels: u16,
+}
+
+/// Offline analysis: the same streaming Analyzer over the whole file, then `finish`.
+/// `progress` receives 0..1.
+pub fn analyze(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> Result<SongAnalysis> {
+    audio.validate("audio")?;
+    let mut an = Analyzer::new(audio.sample_rate, audio.channels, cfg.clone())?;
+    let chunk = 1 << 16;
+    let total = audio.interleaved.len();
+    let mut frames = Vec::with_capacity((audio.duration_s() * cfg.fps as f64) as usize + 2);
+    let mut beats = Vec::new();
+    let mut done = 0;
+    for c in audio.interleaved.chunks(chunk) {
+        frames.extend(an.push(c));
+        beats.extend(an.take_beats());
+        done += c.len();
+        progress(done as f32 / total as f32);
+    }
+    frames.extend(an.finish());
+    beats.extend(an.take_beats());
+    let onsets: Vec<f64> = frames.iter().flat_map(|f| f.onset_times.iter().copied()).collect();
+    let mut ibis: Vec<f64> = beats.windows(2).map(|w| w[1] - w[0]).collect();
+    let tempo_bpm = if ibis.is_empty() {
+        frames.last().map(|f| f.beat.bpm).unwrap_or(120.0)
+    } else {
+        ibis.sort_by(|a, b| a.total_cmp(b));
+        (60.0 / ibis[ibis.len() / 2]) as f32
+    };
+    let mut confs: Vec<f32> = frames.iter().map(|f| f.beat.confidence).filter(|c| *c > 0.0).collect();
+    confs.sort_by(|a, b| a.total_cmp(b));
+    let confidence = confs.get(confs.len() / 2).copied().unwrap_or(0.0);
+    progress(1.0);
+    Ok(SongAnalysis {
+        frames,
+        beats,
+        onsets,
+        tempo_bpm,
+        confidence,
+        duration_s: audio.duration_s(),
+        sample_rate: audio.sample_rate,
+        channels: audio.channels,
+    })
+}

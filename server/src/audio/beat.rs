@@ -1,0 +1,165 @@
+//! Causal beat tracker: predicts the next beat from the phase of recent onsets and emits it
+//! when the clock reaches it, so beats are reported on time rather than after the fact.
+//!
+//! Each onset hop, for the current period `P` (from [`super::tempo`] or the user's lock) the
+//! tracker scores every candidate position `j` of the latest beat within the last period by
+//! `sum_k decay^k * oss(j - k P)` over the last `profile_beats` beats (fractional positions
+//! interpolated), smooths the scores circularly, and takes the best as the anchor of a beat
+//! grid. The next beat is the first grid point at least half a period after the previous
+//! beat; it is emitted in the hop where the playback clock passes it, stamped with the grid
+//! time. Where the last beats hold no onsets (a quiet passage, a break) the grid free-runs
+//! from the last beat at the last good tempo.
+
+use serde::{Deserialize, Serialize};
+
+/// The phase profile is recomputed every this many onset hops (~23 ms at 44.1 kHz).
+const ANCHOR_EVERY_HOPS: u32 = 4;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BeatConfig {
+    /// How many past beats vote on the phase.
+    pub profile_beats: usize,
+    /// Weight of each older beat relative to the next newer one.
+    pub decay: f32,
+}
+
+impl Default for BeatConfig {
+    fn default() -> Self {
+        BeatConfig { profile_beats: 8, decay: 0.8 }
+    }
+}
+
+pub struct BeatTracker {
+    cfg: BeatConfig,
+    hop_s: f64,
+    offset_s: f64,
+    oss: Vec<f32>,
+    n: u64,
+    scores: Vec<f64>,
+    anchor: Option<f64>,
+    since_update: u32,
+    smoothed: Vec<f64>,
+    /// Time of the last emitted beat.
+    pub last_beat: Option<f64>,
+    /// Period in seconds of the grid currently followed.
+    pub period_s: f64,
+}
+
+impl BeatTracker {
+    /// `hop_s`: seconds per OSS value; `offset_s`: true time of OSS value `j` is
+    /// `(j + 1) * hop_s - offset_s`.
+    pub fn new(hop_s: f64, offset_s: f64, max_period_s: f64, cfg: BeatConfig) -> Self {
+        let need = ((cfg.profile_beats as f64 + 1.0) * max_period_s / hop_s).ceil() as usize + 4;
+        let max_p = (max_period_s / hop_s).ceil() as usize + 2;
+        BeatTracker {
+            cfg,
+            hop_s,
+            offset_s,
+            oss: vec![0.0; need.next_power_of_two()],
+            n: 0,
+            scores: Vec::with_capacity(max_p),
+            anchor: None,
+            since_update: 0,
+            smoothed: Vec::with_capacity(max_p),
+            last_beat: None,
+            period_s: 0.5,
+        }
+    }
+
+    fn time_of(&self, j: f64) -> f64 {
+        (j + 1.0) * self.hop_s - self.offset_s
+    }
+
+    /// OSS at a fractional index (0 outside the stored history).
+    fn oss_at(&self, j: f64) -> f32 {
+        let oldest = self.n.saturating_sub(self.oss.len() as u64);
+        if j < oldest as f64 || self.n == 0 {
+            return 0.0;
+        }
+        let i = j.floor() as u64;
+        let m = self.oss.len() - 1;
+        if i + 1 >= self.n {
+            return if i + 1 == self.n { self.oss[(i as usize) & m] } else { 0.0 };
+        }
+        let f = (j - i as f64) as f32;
+        self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
+    }
+
+    /// Feeds one OSS value; `now` is the playback time at the end of this hop, `bpm` the tempo
+    /// to follow (None: no tempo yet, no beats). Returns the time of a beat emitted now.
+    pub fn step(&mut self, oss: f32, now: f64, bpm: Option<f32>) -> Option<f64> {
+        let m = self.oss.len() - 1;
+        self.oss[(self.n as usize) & m] = oss;
+        self.n += 1;
+        let bpm = bpm? as f64;
+        let period = 60.0 / bpm;
+        self.period_s = period;
+        // The phase profile costs ~P x profile_beats reads: refresh it every few hops and
+        // check the cached grid against the clock on every hop.
+        self.since_update += 1;
+        if self.since_update >= ANCHOR_EVERY_HOPS {
+            self.since_update = 0;
+            self.anchor = self.find_anchor(period / self.hop_s);
+        }
+        let cand = match self.anchor {
+            Some(anchor) => {
+                let after = match self.last_beat {
+                    Some(lb) => lb + 0.5 * period,
+                    None => now - self.hop_s,
+                };
+                anchor + ((after - anchor) / period).ceil() * period
+            }
+            None => self.last_beat? + period,
+        };
+        if cand <= now {
+            self.last_beat = Some(cand);
+            return Some(cand);
+        }
+        None
+    }
+
+    /// Time of the most recent beat according to the phase profile, or None where the last
+    /// beats hold no onset evidence.
+    fn find_anchor(&mut self, p: f64) -> Option<f64> {
+        let newest = (self.n - 1) as f64;
+        let cands = (p.ceil() as usize).max(3);
+        self.scores.clear();
+        for q in 0..cands {
+            let j = newest - q as f64;
+            let mut s = 0.0f64;
+            let mut w = 1.0f64;
+            for k in 0..self.cfg.profile_beats {
+                s += w * self.oss_at(j - k as f64 * p) as f64;
+                w *= self.cfg.decay as f64;
+            }
+            self.scores.push(s);
+        }
+        // Circular [1 2 1] smoothing: the candidates wrap around one period.
+        self.smoothed.clear();
+        for q in 0..cands {
+            let a = self.scores[(q + cands - 1) % cands];
+            let c = self.scores[(q + 1) % cands];
+            self.smoothed.push(a + 2.0 * self.scores[q] + c);
+        }
+        let (mut best_q, mut best) = (0usize, f64::MIN);
+        let mut mean = 0.0;
+        for (q, &s) in self.smoothed.iter().enumerate() {
+            mean += s;
+            if s > best {
+                best = s;
+                best_q = q;
+            }
+        }
+        mean /= cands as f64;
+        if !(best > 1e-6 && best > 1.5 * mean) {
+            return None;
+        }
+        // Sub-hop refinement of the anchor by a parabola through the neighbours.
+        let l = self.smoothed[(best_q + 1) % cands];
+        let r = self.smoothed[(best_q + cands - 1) % cands];
+        let den = l - 2.0 * best + r;
+        let delta = if den.abs() > 1e-12 { (0.5 * (r - l) / den).clamp(-0.5, 0.5) } else { 0.0 };
+        // Larger q is older: +delta along q means earlier in time.
+        Some(self.time_of(newest - best_q as f64 - delta))
+    }
+}

@@ -1,0 +1,184 @@
+//! Causal onset detection: spectral flux on log magnitudes, half-wave rectified, against an
+//! adaptive threshold (a multiple of the median of the recent flux plus a floor).
+//!
+//! The detector runs on its own short hop (about 5.8 ms at 44.1 kHz, see [`onset_hop`]),
+//! independent of the frame rate, so onset times are precise even at 30 fps. A peak at hop
+//! `c` is confirmed one hop later (the flux must have stopped rising), so the detection delay
+//! is one hop plus the window's own delay; the reported onset time corrects for both (see
+//! [`OnsetDetector::time_offset_s`]).
+
+use super::spectrum::Spectrum;
+use serde::{Deserialize, Serialize};
+
+/// Onset-detector settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OnsetConfig {
+    /// Gain inside the log compression `ln(1 + gain * |X|)`.
+    pub log_gain: f32,
+    /// Threshold = `floor + ratio * median(flux over the last median_window_s)`.
+    pub threshold_ratio: f32,
+    pub threshold_floor: f32,
+    pub median_window_s: f32,
+    /// Minimum time between two onsets.
+    pub min_interval_s: f32,
+    /// Frequency range of the bins that vote (Hz).
+    pub lo_hz: f32,
+    pub hi_hz: f32,
+}
+
+impl Default for OnsetConfig {
+    fn default() -> Self {
+        OnsetConfig {
+            log_gain: 1000.0,
+            threshold_ratio: 1.6,
+            threshold_floor: 0.08,
+            median_window_s: 0.3,
+            min_interval_s: 0.03,
+            lo_hz: 30.0,
+            hi_hz: 16_000.0,
+        }
+    }
+}
+
+/// Hop of the onset detector in samples: the power of two nearest 5.8 ms (256 at 44.1/48 kHz).
+pub fn onset_hop(sample_rate: u32) -> usize {
+    let target = sample_rate as f64 * 0.0058;
+    let p = target.log2().round().clamp(5.0, 12.0) as u32;
+    1usize << p
+}
+
+/// One detected onset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Onset {
+    /// Estimated true time in seconds.
+    pub time: f64,
+    /// Flux above the threshold at the peak.
+    pub strength: f32,
+}
+
+/// Output of one detector hop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FluxStep {
+    /// Raw flux of this hop (the onset-strength signal the tempo tracker reads).
+    pub flux: f32,
+    /// Flux above the adaptive threshold, >= 0.
+    pub above: f32,
+    /// An onset confirmed at this hop (its peak was the previous hop).
+    pub onset: Option<Onset>,
+}
+
+pub struct OnsetDetector {
+    cfg: OnsetConfig,
+    spectrum: Spectrum,
+    hop: usize,
+    sample_rate: u32,
+    bins: (usize, usize),
+    prev_log: Vec<f32>,
+    /// Ring of recent flux values for the median.
+    recent: Vec<f32>,
+    recent_pos: usize,
+    sort_buf: Vec<f32>,
+    /// Flux and threshold of the last two hops: [n-2, n-1].
+    flux_hist: [f32; 2],
+    thr_prev: f32,
+    hops: u64,
+    last_onset: f64,
+    time_offset_s: f64,
+}
+
+impl OnsetDetector {
+    pub fn new(sample_rate: u32, cfg: OnsetConfig) -> Self {
+        let hop = onset_hop(sample_rate);
+        let win = 4 * hop;
+        let bin_hz = sample_rate as f32 / win as f32;
+        let lo = ((cfg.lo_hz / bin_hz).ceil() as usize).max(1);
+        let hi = ((cfg.hi_hz / bin_hz).floor() as usize).min(win / 2).max(lo + 1);
+        let med_len = ((cfg.median_window_s as f64 * sample_rate as f64 / hop as f64).round() as usize).max(3);
+        OnsetDetector {
+            cfg,
+            spectrum: Spectrum::new(win),
+            hop,
+            sample_rate,
+            bins: (lo, hi),
+            prev_log: vec![0.0; hi - lo],
+            recent: vec![0.0; med_len],
+            recent_pos: 0,
+            sort_buf: vec![0.0; med_len],
+            flux_hist: [0.0; 2],
+            thr_prev: f32::INFINITY,
+            hops: 0,
+            last_onset: f64::NEG_INFINITY,
+            // Where a click's flux peak falls relative to the end of the analysis window,
+            // measured on isolated clicks (tests/audio_onsets.rs pins it): with strong log
+            // compression the flux peaks when the click is a little way into the Hann window.
+            time_offset_s: 0.2 * win as f64 / sample_rate as f64,
+        }
+    }
+
+    pub fn hop(&self) -> usize {
+        self.hop
+    }
+
+    pub fn window(&self) -> usize {
+        self.spectrum.size()
+    }
+
+    /// Seconds between the end of a hop's window and the time of an onset whose flux peaks there.
+    pub fn time_offset_s(&self) -> f64 {
+        self.time_offset_s
+    }
+
+    /// Worst-case delay between an onset and its detection: one hop of confirmation plus the
+    /// window offset.
+    pub fn latency_s(&self) -> f64 {
+        self.time_offset_s + self.hop as f64 / self.sample_rate as f64
+    }
+
+    /// Buffer to fill with the newest `window()` mono samples before [`OnsetDetector::process`].
+    pub fn input_mut(&mut self) -> &mut [f32] {
+        self.spectrum.input_mut()
+    }
+
+    /// Processes one hop whose window ends at `end_time` seconds (the time of its last sample + 1).
+    pub fn process(&mut self, end_time: f64) -> FluxStep {
+        let gain = self.cfg.log_gain;
+        let (lo, hi) = self.bins;
+        let mags = self.spectrum.compute();
+        let mut flux = 0.0f32;
+        for (p, &m) in self.prev_log.iter_mut().zip(mags[lo..hi].iter()) {
+            let l = (1.0 + gain * m).ln();
+            let d = l - *p;
+            if d > 0.0 {
+                flux += d;
+            }
+            *p = l;
+        }
+        flux /= (hi - lo) as f32;
+        if !flux.is_finite() {
+            flux = 0.0;
+        }
+        // Adaptive threshold from the median of the recent flux (this hop included).
+        self.recent[self.recent_pos] = flux;
+        self.recent_pos = (self.recent_pos + 1) % self.recent.len();
+        self.sort_buf.copy_from_slice(&self.recent);
+        let mid = self.sort_buf.len() / 2;
+        let (_, median, _) = self.sort_buf.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+        let thr = self.cfg.threshold_floor + self.cfg.threshold_ratio * *median;
+
+        // The previous hop is a peak if it rose above its neighbours and its threshold.
+        let [f2, f1] = self.flux_hist;
+        let hop_s = self.hop as f64 / self.sample_rate as f64;
+        let mut onset = None;
+        if self.hops >= 2 && f1 > f2 && f1 >= flux && f1 > self.thr_prev {
+            let t = end_time - hop_s - self.time_offset_s;
+            if t - self.last_onset >= self.cfg.min_interval_s as f64 {
+                self.last_onset = t;
+                onset = Some(Onset { time: t.max(0.0), strength: f1 - self.thr_prev });
+            }
+        }
+        self.flux_hist = [f1, flux];
+        self.thr_prev = thr;
+        self.hops += 1;
+        FluxStep { flux, above: (flux - thr).max(0.0), onset }
+    }
+}

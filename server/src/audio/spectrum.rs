@@ -1,0 +1,257 @@
+//! Magnitude spectrum (real FFT, Hann window) and the 64 log-spaced display bands.
+//!
+//! Conventions (also in docs/analysis.md):
+//! * window: periodic Hann, `w[i] = 0.5 - 0.5 cos(2 pi i / N)`;
+//! * magnitude normalisation: `|X_k| * 2 / sum(w)`, so a sine of amplitude A centred on a bin
+//!   reads A at that bin (DC and Nyquist are halved accordingly);
+//! * bands: edges `20 * (16000/20)^(b/64)` Hz; a band's amplitude is the largest bin magnitude
+//!   inside it, or the magnitude interpolated at its centre when no bin falls inside (the low
+//!   bands are narrower than one bin at 2048 points);
+//! * band value: `clamp((20 log10(a) + TILT_DB_PER_OCT * log2(fc / 1 kHz) - FLOOR_DB) / -FLOOR_DB, 0, 1)`,
+//!   i.e. -72 dB -> 0, 0 dBFS -> 1, with a +3 dB/octave tilt so that music's falling spectrum
+//!   still moves the high bands.
+
+use crate::frame::NUM_BANDS;
+use realfft::{RealFftPlanner, RealToComplex};
+use rustfft::num_complex::Complex32;
+use std::sync::Arc;
+
+/// Lowest band edge (Hz).
+pub const BAND_LO_HZ: f32 = 20.0;
+/// Highest band edge (Hz).
+pub const BAND_HI_HZ: f32 = 16_000.0;
+/// dB value that maps to 0 (and 0 dBFS maps to 1).
+pub const FLOOR_DB: f32 = -72.0;
+/// Display tilt in dB per octave, relative to 1 kHz.
+pub const TILT_DB_PER_OCT: f32 = 3.0;
+
+/// Periodic Hann window of length `n`.
+pub fn hann(n: usize) -> Vec<f32> {
+    (0..n).map(|i| (0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n as f64).cos()) as f32).collect()
+}
+
+/// Maps an amplitude (linear, 1 = full scale) to the documented 0..1 display scale.
+pub fn amp_to_unit(amp: f32, tilt_db: f32) -> f32 {
+    let db = 20.0 * amp.max(1e-9).log10() + tilt_db;
+    ((db - FLOOR_DB) / -FLOOR_DB).clamp(0.0, 1.0)
+}
+
+/// A reusable windowed real FFT producing normalised magnitudes.
+pub struct Spectrum {
+    n: usize,
+    window: Vec<f32>,
+    fft: Arc<dyn RealToComplex<f32>>,
+    input: Vec<f32>,
+    output: Vec<Complex32>,
+    scratch: Vec<Complex32>,
+    mags: Vec<f32>,
+    norm: f32,
+}
+
+impl Spectrum {
+    /// `n` must be even (callers validate powers of two).
+    pub fn new(n: usize) -> Self {
+        let fft = RealFftPlanner::<f32>::new().plan_fft_forward(n);
+        let window = hann(n);
+        let sum: f32 = window.iter().sum();
+        Spectrum {
+            n,
+            input: fft.make_input_vec(),
+            output: fft.make_output_vec(),
+            scratch: fft.make_scratch_vec(),
+            fft,
+            window,
+            mags: vec![0.0; n / 2 + 1],
+            norm: 2.0 / sum,
+        }
+    }
+
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    /// Buffer to fill with the newest `n` samples (oldest first) before [`Spectrum::compute`].
+    pub fn input_mut(&mut self) -> &mut [f32] {
+        &mut self.input
+    }
+
+    /// Windows the input buffer, transforms it and returns `n/2 + 1` normalised magnitudes.
+    pub fn compute(&mut self) -> &[f32] {
+        for (x, w) in self.input.iter_mut().zip(self.window.iter()) {
+            *x *= *w;
+        }
+        // Lengths come from the plan itself, so this cannot fail; stay panic-free regardless.
+        if self.fft.process_with_scratch(&mut self.input, &mut self.output, &mut self.scratch).is_err() {
+            self.mags.iter_mut().for_each(|m| *m = 0.0);
+            return &self.mags;
+        }
+        for (m, c) in self.mags.iter_mut().zip(self.output.iter()) {
+            *m = c.norm() * self.norm;
+        }
+        &self.mags
+    }
+
+    /// Magnitudes of the last [`Spectrum::compute`].
+    pub fn mags(&self) -> &[f32] {
+        &self.mags
+    }
+}
+
+/// Precomputed mapping of FFT bins to the 64 display bands for one sample rate and FFT size.
+pub struct BandMap {
+    /// Per band: first and one-past-last bin inside it (may be empty).
+    ranges: Vec<(usize, usize)>,
+    /// Per band: centre frequency in bins (fractional), for bands with no bin inside.
+    centre_bin: Vec<f32>,
+    /// Per band: display tilt in dB.
+    tilt: Vec<f32>,
+    /// Per band: false when the band lies above Nyquist (always 0).
+    valid: Vec<bool>,
+}
+
+/// Edges of the display bands in Hz (`NUM_BANDS + 1` values).
+pub fn band_edges() -> Vec<f32> {
+    (0..=NUM_BANDS)
+        .map(|b| BAND_LO_HZ * (BAND_HI_HZ / BAND_LO_HZ).powf(b as f32 / NUM_BANDS as f32))
+        .collect()
+}
+
+impl BandMap {
+    pub fn new(sample_rate: u32, fft_size: usize) -> Self {
+        let bin_hz = sample_rate as f32 / fft_size as f32;
+        let nyq = sample_rate as f32 / 2.0;
+        let edges = band_edges();
+        let mut ranges = Vec::with_capacity(NUM_BANDS);
+        let mut centre_bin = Vec::with_capacity(NUM_BANDS);
+        let mut tilt = Vec::with_capacity(NUM_BANDS);
+        let mut valid = Vec::with_capacity(NUM_BANDS);
+        for b in 0..NUM_BANDS {
+            let (lo, hi) = (edges[b], edges[b + 1]);
+            let first = (lo / bin_hz).ceil() as usize;
+            let last = ((hi / bin_hz).ceil() as usize).min(fft_size / 2 + 1);
+            ranges.push((first, last.max(first)));
+            let fc = (lo * hi).sqrt();
+            centre_bin.push(fc / bin_hz);
+            tilt.push(TILT_DB_PER_OCT * (fc / 1000.0).log2());
+            valid.push(fc < nyq);
+        }
+        BandMap { ranges, centre_bin, tilt, valid }
+    }
+
+    /// Fills `out` (64 values) with band amplitudes mapped to 0..1.
+    pub fn bands(&self, mags: &[f32], out: &mut [f32]) {
+        for b in 0..NUM_BANDS {
+            out[b] = if self.valid[b] { amp_to_unit(self.band_amp(mags, b), self.tilt[b]) } else { 0.0 };
+        }
+    }
+
+    /// Linear band amplitude (before the dB mapping).
+    pub fn band_amp(&self, mags: &[f32], b: usize) -> f32 {
+        let (first, last) = self.ranges[b];
+        if first < last && last <= mags.len() {
+            mags[first..last].iter().fold(0.0f32, |m, v| m.max(*v))
+        } else {
+            let c = self.centre_bin[b];
+            let i = c.floor() as usize;
+            if i + 1 >= mags.len() {
+                return 0.0;
+            }
+            let f = c - i as f32;
+            mags[i] * (1.0 - f) + mags[i + 1] * f
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Plain O(N^2) DFT in f64: the reference the FFT path is checked against.
+    fn naive_dft_mags(x: &[f32]) -> Vec<f64> {
+        let n = x.len();
+        let w = hann(n);
+        let sum: f64 = w.iter().map(|v| *v as f64).sum();
+        (0..=n / 2)
+            .map(|k| {
+                let (mut re, mut im) = (0.0f64, 0.0f64);
+                for (i, &s) in x.iter().enumerate() {
+                    let v = s as f64 * w[i] as f64;
+                    let ph = -std::f64::consts::TAU * (k * i) as f64 / n as f64;
+                    re += v * ph.cos();
+                    im += v * ph.sin();
+                }
+                (re * re + im * im).sqrt() * 2.0 / sum
+            })
+            .collect()
+    }
+
+    #[test]
+    fn fft_magnitudes_match_naive_dft_within_1e_5() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for &n in &[256usize, 1024, 2048] {
+            let x: Vec<f32> = (0..n).map(|_| rng.random_range(-1.0f32..1.0)).collect();
+            let mut s = Spectrum::new(n);
+            s.input_mut().copy_from_slice(&x);
+            let got = s.compute().to_vec();
+            let want = naive_dft_mags(&x);
+            let peak = want.iter().cloned().fold(0.0, f64::max);
+            for (k, (g, w)) in got.iter().zip(want.iter()).enumerate() {
+                assert!(((*g as f64) - w).abs() <= 1e-5 * peak.max(1.0), "n={n} bin {k}: fft {g} dft {w}");
+            }
+        }
+    }
+
+    #[test]
+    fn bin_centred_sine_reads_its_amplitude() {
+        let n = 2048;
+        let mut s = Spectrum::new(n);
+        let k = 93;
+        for (i, x) in s.input_mut().iter_mut().enumerate() {
+            *x = 0.5 * (std::f64::consts::TAU * (k * i) as f64 / n as f64).sin() as f32;
+        }
+        let m = s.compute();
+        assert!((m[k] - 0.5).abs() < 1e-4, "got {}", m[k]);
+    }
+
+    #[test]
+    fn sine_lands_in_the_band_that_contains_it() {
+        let sr = 44_100;
+        let n = 2048;
+        let edges = band_edges();
+        let map = BandMap::new(sr, n);
+        let mut s = Spectrum::new(n);
+        // Band centres from ~250 Hz up, where bands are wider than one FFT bin.
+        for b in (24..NUM_BANDS).step_by(5) {
+            let f = (edges[b] * edges[b + 1]).sqrt() as f64;
+            for (i, x) in s.input_mut().iter_mut().enumerate() {
+                *x = 0.5 * (std::f64::consts::TAU * f * i as f64 / sr as f64).sin() as f32;
+            }
+            let mags = s.compute().to_vec();
+            let mut out = vec![0.0; NUM_BANDS];
+            map.bands(&mags, &mut out);
+            // Compare linear amplitudes: the display tilt would favour higher neighbours.
+            let amps: Vec<f32> = (0..NUM_BANDS).map(|j| map.band_amp(&mags, j)).collect();
+            let best = (0..NUM_BANDS).max_by(|a, c| amps[*a].total_cmp(&amps[*c])).unwrap();
+            assert_eq!(best, b, "{f:.1} Hz peaked in band {best}, expected {b}");
+            assert!(out[b] > 0.8, "band value {}", out[b]);
+        }
+    }
+
+    #[test]
+    fn silence_maps_to_zero_bands_and_bands_above_nyquist_stay_zero() {
+        let map = BandMap::new(8_000, 256);
+        let mags = vec![1.0f32; 129];
+        let mut out = vec![0.0; NUM_BANDS];
+        map.bands(&mags, &mut out);
+        let edges = band_edges();
+        for b in 0..NUM_BANDS {
+            if (edges[b] * edges[b + 1]).sqrt() >= 4000.0 {
+                assert_eq!(out[b], 0.0, "band {b} above Nyquist");
+            }
+        }
+        let zeros = vec![0.0f32; 129];
+        map.bands(&zeros, &mut out);
+        assert!(out.iter().all(|v| *v == 0.0));
+    }
+}

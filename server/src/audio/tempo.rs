@@ -1,0 +1,208 @@
+//! Tempo from the onset-strength signal (OSS): a running, exponentially forgetting
+//! autocorrelation, read through a harmonic comb and a tempo prior, with an octave check.
+//!
+//! * The OSS (spectral flux per onset hop) minus its slow running mean feeds
+//!   `acf[L] <- beta * acf[L] + o[n] * o[n-L]` for every lag up to four beats at 60 BPM.
+//!   The forgetting time (`memory_s`) sets how fast a tempo change is followed; the cost is
+//!   one multiply-add per lag per hop, so memory and time do not grow with the song.
+//! * Each candidate tempo is scored by the mean autocorrelation at 1..4 beat lags (fractional
+//!   lags interpolated; the acf is lightly smoothed across lags), times a log-normal prior
+//!   centred on 120 BPM. The comb gives sub-hop precision (the 4th harmonic quadruples it).
+//! * Octave errors: a pulse train at 200 BPM also scores at 100 BPM, and the prior prefers
+//!   100. If the autocorrelation at the half-beat lags (0.5, 1.5, 2.5, 3.5 beats) is nearly as
+//!   strong as at the whole-beat lags, the faster level has no weaker off-beats, so it is the
+//!   beat: the tempo is doubled. Real grooves accent the beat over the off-beat, which keeps
+//!   their ratio well below the threshold.
+//! * Confidence: the comb score at the chosen lag relative to the zero-lag value (a
+//!   normalised autocorrelation, 0..1).
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TempoConfig {
+    pub min_bpm: f32,
+    pub max_bpm: f32,
+    /// Forgetting time constant of the running autocorrelation.
+    pub memory_s: f32,
+    /// Centre and width (octaves) of the log-normal tempo prior.
+    pub prior_bpm: f32,
+    pub prior_octaves: f32,
+    /// Half-beat / whole-beat autocorrelation ratio above which the tempo is doubled.
+    pub double_ratio: f32,
+    /// Re-estimate every this many seconds.
+    pub update_s: f32,
+    /// Audio needed before a first estimate.
+    pub warmup_s: f32,
+    /// Below this confidence the previous good tempo is kept.
+    pub min_confidence: f32,
+}
+
+impl Default for TempoConfig {
+    fn default() -> Self {
+        TempoConfig {
+            min_bpm: 60.0,
+            max_bpm: 200.0,
+            memory_s: 3.0,
+            prior_bpm: 120.0,
+            prior_octaves: 1.5,
+            double_ratio: 0.9,
+            update_s: 0.05,
+            warmup_s: 2.0,
+            min_confidence: 0.1,
+        }
+    }
+}
+
+/// Number of beat harmonics in the comb.
+const HARMONICS: usize = 4;
+
+pub struct TempoEstimator {
+    cfg: TempoConfig,
+    /// OSS frames per second.
+    rate: f64,
+    hist: Vec<f32>,
+    pos: usize,
+    acf: Vec<f64>,
+    smooth: Vec<f64>,
+    beta: f64,
+    mean: f64,
+    mean_k: f64,
+    n: u64,
+    since_update: u64,
+    update_every: u64,
+    /// Current estimate (the last good one when confidence drops).
+    pub bpm: Option<f32>,
+    pub confidence: f32,
+}
+
+impl TempoEstimator {
+    pub fn new(rate: f64, cfg: TempoConfig) -> Self {
+        let max_lag = (HARMONICS as f64 * rate * 60.0 / cfg.min_bpm as f64).ceil() as usize + 4;
+        TempoEstimator {
+            rate,
+            hist: vec![0.0; max_lag + 1],
+            pos: 0,
+            acf: vec![0.0; max_lag + 1],
+            smooth: vec![0.0; max_lag + 1],
+            beta: (-1.0 / (cfg.memory_s as f64 * rate)).exp(),
+            mean: 0.0,
+            mean_k: 1.0 - (-1.0 / (2.0 * rate)).exp(),
+            n: 0,
+            since_update: 0,
+            update_every: ((cfg.update_s as f64 * rate).round() as u64).max(1),
+            bpm: None,
+            confidence: 0.0,
+            cfg,
+        }
+    }
+
+    /// Feeds one OSS value; returns true when the estimate was refreshed.
+    pub fn push(&mut self, oss: f32) -> bool {
+        self.mean += (oss as f64 - self.mean) * self.mean_k;
+        let o = oss as f64 - self.mean;
+        let len = self.hist.len();
+        self.hist[self.pos] = o as f32;
+        // acf[L] += o[n] * o[n-L]; hist[pos - L] is o[n-L].
+        // Lags 0..=pos read hist[pos..=0]; lags pos+1.. wrap to hist[len-1..pos+1].
+        let beta = self.beta;
+        let (near, far) = self.acf.split_at_mut(self.pos + 1);
+        for (a, h) in near.iter_mut().zip(self.hist[..=self.pos].iter().rev()) {
+            *a = beta * *a + o * *h as f64;
+        }
+        for (a, h) in far.iter_mut().zip(self.hist[self.pos + 1..].iter().rev()) {
+            *a = beta * *a + o * *h as f64;
+        }
+        self.pos = (self.pos + 1) % len;
+        self.n += 1;
+        self.since_update += 1;
+        if self.since_update >= self.update_every && self.n as f64 >= self.cfg.warmup_s as f64 * self.rate {
+            self.since_update = 0;
+            self.estimate();
+            return true;
+        }
+        false
+    }
+
+    fn lag_of(&self, bpm: f64) -> f64 {
+        60.0 * self.rate / bpm
+    }
+
+    /// Smoothed acf at a fractional lag (0 beyond the stored range).
+    fn at(&self, lag: f64) -> f64 {
+        let i = lag.floor();
+        let f = lag - i;
+        let i = i as usize;
+        if i + 1 >= self.smooth.len() {
+            return 0.0;
+        }
+        self.smooth[i] * (1.0 - f) + self.smooth[i + 1] * f
+    }
+
+    /// Mean acf at lags `(h + offset) * lag` for h = 1..=HARMONICS (offset -0.5 gives half beats).
+    fn comb(&self, lag: f64, offset: f64) -> f64 {
+        let mut s = 0.0;
+        for h in 1..=HARMONICS {
+            s += self.at((h as f64 + offset) * lag);
+        }
+        s / HARMONICS as f64
+    }
+
+    fn prior(&self, bpm: f64) -> f64 {
+        let oct = (bpm / self.cfg.prior_bpm as f64).log2() / self.cfg.prior_octaves as f64;
+        (-0.5 * oct * oct).exp()
+    }
+
+    fn score(&self, bpm: f64) -> f64 {
+        self.comb(self.lag_of(bpm), 0.0).max(0.0) * self.prior(bpm)
+    }
+
+    fn estimate(&mut self) {
+        // Light smoothing across lags so the comb sees pulse trains that fall between hops.
+        let n = self.acf.len();
+        let a = |i: isize| self.acf[i.unsigned_abs().min(n - 1)];
+        for i in 0..n {
+            let k = i as isize;
+            self.smooth[i] = (a(k - 2) + 2.0 * a(k - 1) + 3.0 * a(k) + 2.0 * a(k + 1) + a(k + 2)) / 9.0;
+        }
+        let zero = self.smooth[0];
+        if zero <= 1e-12 {
+            self.confidence = 0.0;
+            return;
+        }
+        let (lo, hi) = (self.cfg.min_bpm as f64, self.cfg.max_bpm as f64);
+        let mut best = (lo, f64::MIN);
+        let mut b = lo;
+        while b <= hi {
+            let s = self.score(b);
+            if s > best.1 {
+                best = (b, s);
+            }
+            b += 0.5;
+        }
+        // Refine around the coarse peak.
+        let (mut fine, mut fine_s) = best;
+        let mut b = (best.0 - 0.5).max(lo);
+        while b <= (best.0 + 0.5).min(hi) {
+            let s = self.score(b);
+            if s > fine_s {
+                fine = b;
+                fine_s = s;
+            }
+            b += 0.01;
+        }
+        let mut bpm = fine;
+        if 2.0 * bpm <= hi {
+            let lag = self.lag_of(bpm);
+            let on = self.comb(lag, 0.0);
+            let off = self.comb(lag, -0.5);
+            if on > 0.0 && off / on >= self.cfg.double_ratio as f64 {
+                bpm *= 2.0;
+            }
+        }
+        let conf = (self.comb(self.lag_of(bpm), 0.0) / zero).clamp(0.0, 1.0) as f32;
+        self.confidence = conf;
+        if conf >= self.cfg.min_confidence {
+            self.bpm = Some(bpm as f32);
+        }
+    }
+}
