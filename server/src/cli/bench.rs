@@ -1,4 +1,4 @@
-//! `raybeat bench ...`: benchmarks that print tables (speed lives here, not in tests).
+//! `raybeat bench <what>`: benchmarks that print tables (speed lives here, never in tests).
 
 use clap::{Args, Subcommand};
 
@@ -10,6 +10,8 @@ pub struct Bench {
 
 #[derive(Subcommand, Debug)]
 pub enum BenchCommand {
+    /// Real-time factor of the audio analysis on one thread, side by side with aubio.
+    Analysis(super::bench_analysis::BenchAnalysisArgs),
     /// Cone marching on/off per scene on the headless adapter; error against time.
     Render(super::bench_render::BenchRenderArgs),
     /// WebSocket load: N clients against a real server on loopback, plus a stalled one.
@@ -18,6 +20,7 @@ pub enum BenchCommand {
 
 pub fn run(b: Bench) -> anyhow::Result<()> {
     match b.cmd {
+        BenchCommand::Analysis(a) => super::bench_analysis::run(a),
         BenchCommand::Render(a) => super::bench_render::run(a),
         BenchCommand::Server(a) => super::bench_server::run(a),
     }

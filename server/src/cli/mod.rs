@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+mod analyze;
 mod bench;
+mod bench_analysis;
 mod bench_render;
 mod bench_server;
 mod render;
@@ -18,6 +20,8 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Analyse a song (or the built-in demo) and print a summary or JSON.
+    Analyze(analyze::AnalyzeArgs),
     /// Run the live visualiser server (REST + WebSocket + the page).
     Serve(serve::ServeArgs),
     /// Render a frame, a PNG sequence or an mp4 of a scene driven by a song.
@@ -30,6 +34,7 @@ pub enum Command {
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Analyze(a) => analyze::run(a),
         Command::Serve(a) => serve::run(a),
         Command::Render(a) => render::run(a),
         Command::Scenes(a) => scenes::run(a),
