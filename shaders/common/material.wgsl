@@ -14,3 +14,9 @@ fn material(albedo: vec3<f32>, reflectivity: f32, emission: vec3<f32>, specular:
     m.specular = clamp(specular, 0.0, 1.0);
     return m;
 }
+
+// Level of detail for scenes: the world size of one pixel footprint where the field is
+// being evaluated (0 = full detail; the marcher sets it). Fractal scenes may drop levels
+// finer than this; dropping carved detail only makes their distance smaller, so a coarser
+// field stays a conservative bound.
+var<private> g_detail: f32 = 0.0;

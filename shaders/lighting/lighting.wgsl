@@ -104,8 +104,10 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     g_category = STAT_PRIMARY;
     let h = march_ray(ray.origin, ray.dir, t_start, max_steps, max_dist);
     if (!h.hit) {
-        // Glow from near misses: strongest where the ray passed within a few pixels.
-        let g = exp(-max(h.min_ratio, 0.0) / max(globals.glow.w, 1e-3));
+        // Glow from near misses: strongest where the ray passed within a few pixels, zero
+        // beyond glow.w footprints (compact support, so the cone prepass can cover it).
+        let x = clamp(1.0 - max(h.min_ratio, 0.0) / max(globals.glow.w, 1e-3), 0.0, 1.0);
+        let g = x * x;
         return vec4<f32>(background(ray.dir) + globals.glow.rgb * g, -1.0);
     }
     g_counts[STAT_HITS] += 1u;

@@ -14,6 +14,7 @@ const STAT_HITS: u32 = 7u;        // primary rays that hit a surface
 const STAT_COUNT: u32 = 8u;
 
 var<private> g_counts: array<u32, 8>;
+
 var<private> g_category: u32 = 1u;
 
 fn map(p: vec3<f32>) -> f32 {

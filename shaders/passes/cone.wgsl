@@ -4,7 +4,8 @@
 // tangent-plane radius of the tile, an upper bound of the angle), so the empty ball of radius
 // d around the axis point covers every ray of the tile over [t - a, t + a] when
 // a + (t + a) s <= d: stepping by a = (d - t s) / (1 + s) backs off by the cone radius at each
-// step and keeps [0, t] empty for every pixel of the tile. Marching stops when d falls below
+// step and keeps [0, t] empty for every pixel of the tile. The radius is widened by the
+// hit threshold and the glow reach (see below). Marching stops when d falls below
 // stop_factor * radius; the stored start distance is conservative. An escaped cone stores
 // the far plane (every ray of the tile escapes too), never 0.
 
@@ -25,15 +26,23 @@ fn cone_main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invoc
         let y1 = f32(min((gid.y + 1u) * tile, h));
         let centre = vec2<f32>(0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let half_extent = 0.5 * max(x1 - x0, y1 - y0);
-        let s = globals.cam_up.w * half_extent * 1.41421356;
+        // The cone also covers every ray's hit threshold and glow reach (both in pixel
+        // footprints, which grow linearly with t like the cone): inside the cone no ray can
+        // hit or pick up glow, so starting there changes nothing but the step count.
+        var reach = globals.march.y;
+        if (dot(globals.glow.rgb, vec3<f32>(1.0)) > 0.0) {
+            reach = reach + globals.glow.w;
+        }
+        let s = globals.cam_up.w * (half_extent * 1.41421356 + reach);
         let ray = camera_ray(centre);
         let max_dist = globals.march.z;
         let step_scale = globals.march.w;
         let stop = globals.cone.w;
         var t = 0.0;
         for (var i = 0u; i < u32(globals.cone.z); i = i + 1u) {
-            let d = map(ray.origin + ray.dir * t) * step_scale;
             let r = t * s;
+            g_detail = footprint(t);
+            let d = map(ray.origin + ray.dir * t) * step_scale;
             if (d < stop * r + 1e-4) {
                 break;
             }

@@ -28,7 +28,11 @@ fn scene_material(p: vec3<f32>, n: vec3<f32>, fp: f32) -> Material {
         let c = mix(vec3<f32>(0.9, 0.45, 0.15), vec3<f32>(0.1, 0.7, 0.9), inner);
         return material(c, 0.1, vec3<f32>(0.1, 0.7, 0.9) * inner * param(P_FLASH) * 3.0, 0.6);
     }
-    let check = mod_f(floor(p.x) + floor(p.z), 2.0);
+    // Checker filtered over the pixel footprint (a smooth ramp at each edge), so it does not
+    // alias into noise in the distance.
+    let w = max(fp, 1e-3);
+    let ramp = clamp((abs(fract(p.xz) - vec2<f32>(0.5)) - vec2<f32>(0.25)) / w + vec2<f32>(0.5), vec2<f32>(0.0), vec2<f32>(1.0));
+    let check = mix(ramp.x, 1.0 - ramp.x, ramp.y) * mix(1.0, 0.5, smoothstep(0.05, 0.3, fp));
     return material(vec3<f32>(0.25 + 0.2 * check), 0.25, vec3<f32>(0.0), 0.2);
 }
 

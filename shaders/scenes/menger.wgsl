@@ -2,7 +2,8 @@
 // tunnel (the z axis). Level m is turned about z by m*twist and shifted along z by
 // m*shift; both are driven by the audio. Rotations, shifts and the mirrored cell pattern
 // are isometries or continuous folds and each level's cross distance is divided by its
-// scale, so the field keeps Lipschitz 1.
+// scale, so the field keeps Lipschitz 1. Levels finer than the pixel footprint (g_detail,
+// set by the marcher) are skipped: fewer holes only lower the distance, so it stays a bound.
 
 const P_TWIST: u32 = 0u;
 const P_SHIFT: u32 = 1u;
@@ -19,6 +20,10 @@ fn menger_field(p0: vec3<f32>) -> vec2<f32> {
     var level = 0.0;
     var s = 1.0;
     for (var m = 0u; m < MENGER_LEVELS; m = m + 1u) {
+        // Level m carves holes of size MENGER_WORLD / 3^m; skip those below a pixel.
+        if (m > 1u && MENGER_WORLD / s < 1.5 * g_detail) {
+            break;
+        }
         let fm = f32(m);
         let qr = pRotateZ(q0, fm * param(P_TWIST)) + vec3<f32>(0.0, 0.0, fm * param(P_SHIFT));
         let a = mod_v3(qr * s, vec3<f32>(2.0)) - vec3<f32>(1.0);
