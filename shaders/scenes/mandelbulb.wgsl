@@ -10,6 +10,7 @@ const P_TRAP: u32 = 2u;
 const P_GLOW: u32 = 3u;
 
 const BULB_ITER: u32 = 6u;
+const BAILOUT: f32 = 16.0;
 
 // x distance estimate, y orbit trap (smallest |z|^2 along the orbit).
 fn bulb(p0: vec3<f32>) -> vec2<f32> {
@@ -18,14 +19,18 @@ fn bulb(p0: vec3<f32>) -> vec2<f32> {
     if (outer > 0.2) {
         return vec2<f32>(outer, 1.0);
     }
-    let power = param(P_POWER);
+    // Whole powers only: with a fractional power, phi * power jumps across atan2's branch
+    // cut and the field tears along a seam.
+    let power = round(param(P_POWER));
     var z = p;
     var dr = 1.0;
     var r = length(z);
     var trap = 1e10;
     for (var i = 0u; i < BULB_ITER; i = i + 1u) {
         r = length(z);
-        if (r > 2.0) {
+        // A large bail-out keeps the estimate nearly continuous where the escape iteration
+        // changes (with 2 it jumps there).
+        if (r > BAILOUT) {
             break;
         }
         trap = min(trap, dot(z, z));
@@ -37,7 +42,8 @@ fn bulb(p0: vec3<f32>) -> vec2<f32> {
     }
     r = max(length(z), 1e-12);
     let de = 0.5 * log(r) * r / dr;
-    return vec2<f32>(max(de, outer), trap);
+    // Capped at 0.2 so the value meets the bounding-sphere branch continuously at outer = 0.2.
+    return vec2<f32>(min(max(de, outer), 0.2), trap);
 }
 
 fn scene_sdf(p: vec3<f32>) -> f32 {

@@ -2,8 +2,9 @@
 // whose line width follows the mid level, a striped sun on the horizon (in the sky), and
 // bubbles rising from the valley floor on the hit integral.
 // The terrain is the height field p.y - h(x, z): its gradient is (-h_x, 1, -h_z), so its
-// Lipschitz constant is sqrt(1 + max|grad h|^2). With |grad h| <= 0.452 * amplitude and the
-// amplitude at most 2 that is 1.35: the catalog declares 1.4 and the marcher relaxes steps.
+// Lipschitz constant is sqrt(1 + max|grad h|^2). h = A valley (1 + n) with |valley'| <= 0.214,
+// 0 <= 1 + n <= 2 and |grad n| <= 0.476, so |grad h| <= 0.904 A; with A at most 1.2 that is
+// 1.085 and the bound 1.476: the catalog declares 1.5 and the marcher relaxes its steps.
 
 const P_AMPLITUDE: u32 = 0u;
 const P_SPEED: u32 = 1u;
