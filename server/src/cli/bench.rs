@@ -1,21 +1,18 @@
-//! `raybeat bench ...`: benchmarks that print tables (speed lives here, not in tests).
+//! `raybeat bench <what>`: benchmarks that print a table (speed lives here, never in tests).
 
-use clap::{Args, Subcommand};
-
-#[derive(Args, Debug)]
-pub struct Bench {
-    #[command(subcommand)]
-    pub cmd: BenchCommand,
-}
+use clap::Subcommand;
 
 #[derive(Subcommand, Debug)]
 pub enum BenchCommand {
-    /// Cone marching on/off per scene on the headless adapter; error against time.
+    /// Real-time factor of the audio analysis on one thread, side by side with aubio
+    Analysis(super::bench_analysis::BenchAnalysisArgs),
+    /// Cone marching on/off per scene on the headless adapter; error against time
     Render(super::bench_render::BenchRenderArgs),
 }
 
-pub fn run(b: Bench) -> anyhow::Result<()> {
-    match b.cmd {
+pub fn run(cmd: BenchCommand) -> anyhow::Result<()> {
+    match cmd {
+        BenchCommand::Analysis(a) => super::bench_analysis::run(a),
         BenchCommand::Render(a) => super::bench_render::run(a),
     }
 }

@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+mod analyze;
 mod bench;
+mod bench_analysis;
 mod bench_render;
 mod render;
 mod scenes;
@@ -16,18 +18,24 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Render a frame, a PNG sequence or an mp4 of a scene driven by a song.
+    /// Analyse a song (or the built-in demo) and print a summary or JSON
+    Analyze(analyze::AnalyzeArgs),
+    /// Render a frame, a PNG sequence or an mp4 of a scene driven by a song
     Render(render::RenderArgs),
-    /// List the scene catalog.
+    /// List the scene catalog
     Scenes(scenes::ScenesArgs),
-    /// Benchmarks (print tables).
-    Bench(bench::Bench),
+    /// Benchmarks that print a table
+    Bench {
+        #[command(subcommand)]
+        cmd: bench::BenchCommand,
+    },
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Analyze(a) => analyze::run(a),
         Command::Render(a) => render::run(a),
         Command::Scenes(a) => scenes::run(a),
-        Command::Bench(a) => bench::run(a),
+        Command::Bench { cmd } => bench::run(cmd),
     }
 }

@@ -5,6 +5,7 @@
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use raybeat::audio::analyzer::{analyze, AnalyzerConfig, SongAnalysis};
 use raybeat::render::{compare, gpu, video, RenderOptions, Renderer};
 use raybeat::rig::Rig;
 use raybeat::scene::catalog;
@@ -51,8 +52,6 @@ pub struct RenderArgs {
 /// Seconds of frames the rig is run over before a single frame, so smoothing is settled.
 const WARMUP_S: f64 = 2.0;
 
-// TEMPORARY until branch audio is merged: the analysis type.
-struct SongAnalysis { frames: Vec<ParamFrame>, duration_s: f64 }
 struct Song {
     analysis: SongAnalysis,
     fps: f32,
@@ -99,10 +98,20 @@ fn parse_overrides(items: &[String], rig: &Rig) -> Result<BTreeMap<String, f32>,
 }
 
 fn load_song(args: &RenderArgs) -> anyhow::Result<Option<Song>> {
-    if args.song.is_some() || args.demo {
-        return Err(Error::Unavailable("TEMPORARY: audio analysis not merged yet".into()).into());
-    }
-    Ok(None)
+    let audio = if let Some(path) = &args.song {
+        raybeat::audio::decode::decode_file(path)?
+    } else if args.demo {
+        raybeat::audio::demo::demo_song().audio.clone()
+    } else {
+        return Ok(None);
+    };
+    let cfg = AnalyzerConfig::default();
+    let bar = ProgressBar::new(100).with_message("analysing");
+    bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {percent}%").expect("static template"));
+    let analysis = analyze(&audio, &cfg, &mut |p| bar.set_position((p.clamp(0.0, 1.0) * 100.0) as u64))?;
+    bar.finish_and_clear();
+    let wav = raybeat::audio::decode::encode_wav_i16(&audio);
+    Ok(Some(Song { analysis, fps: cfg.fps, wav }))
 }
 
 enum Output {
