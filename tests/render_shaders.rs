@@ -150,3 +150,9 @@ fn embedded_shader_table_lists_exactly_the_wgsl_files_on_disk() {
         assert!(FILES.iter().any(|(p, _)| *p == s.file), "{} not embedded", s.file);
     }
 }
+
+#[test]
+fn manifest_states_the_globals_size_the_page_must_allocate() {
+    let raw: serde_json::Value = serde_json::from_str(raybeat::render::shaders::MANIFEST_JSON).unwrap();
+    assert_eq!(raw["resources"]["globals"]["size"].as_u64(), Some(GLOBALS_SIZE as u64));
+}
