@@ -1,25 +1,26 @@
 // The FPGA model's frames from /api/fpga/ws, drawn beside the WebGPU view.
-// Messages: binary RGB frames (format in docs/fpga.md) and JSON stats / errors.
+// Messages (server/src/api/fpga_ws.rs, docs/fpga.md): binary frames — "RBF1", width u16 LE,
+// height u16 LE, frame index u64 LE, then width x height x 3 RGB bytes — and JSON
+// `stats` / `error` messages.
 
 export function startFpgaView(scene: string, canvas: HTMLCanvasElement, stats: HTMLElement): () => void {
   const ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/api/fpga/ws?scene=${encodeURIComponent(scene)}`);
   ws.binaryType = 'arraybuffer';
-  let width = 0;
-  let height = 0;
   ws.onmessage = (e) => {
     if (typeof e.data === 'string') {
       const m = JSON.parse(e.data);
       if (m.type === 'error') stats.textContent = `FPGA model: ${m.message}`;
-      else if (m.type === 'stats' || m.type === 'frame') {
-        width = m.width ?? width;
-        height = m.height ?? height;
-        stats.textContent = `FPGA ${scene}: ${m.cycles?.toLocaleString()} cycles · ${m.mean_iterations?.toFixed?.(1)} iters/px · ${m.fps?.toFixed?.(2) ?? '–'} sim fps`;
+      else if (m.type === 'stats') {
+        stats.textContent = `FPGA ${scene}: ${Number(m.cycles).toLocaleString()} cycles · ${Number(m.mean_iterations).toFixed(1)} iterations/px · ${Number(m.render_ms).toFixed(0)} ms/frame simulated`;
       }
       return;
     }
-    const rgb = new Uint8Array(e.data as ArrayBuffer);
-    const w = width || 160;
-    const h = height || Math.floor(rgb.length / 3 / w);
+    const buf = e.data as ArrayBuffer;
+    const head = new DataView(buf, 0, 16);
+    if (buf.byteLength < 16 || String.fromCharCode(head.getUint8(0), head.getUint8(1), head.getUint8(2), head.getUint8(3)) !== 'RBF1') return;
+    const w = head.getUint16(4, true);
+    const h = head.getUint16(6, true);
+    const rgb = new Uint8Array(buf, 16);
     if (w * h * 3 > rgb.length) return;
     canvas.width = w;
     canvas.height = h;

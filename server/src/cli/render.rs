@@ -5,6 +5,7 @@
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use raybeat::audio::analyzer::{analyze, AnalyzerConfig, SongAnalysis};
 use raybeat::render::{compare, gpu, video, RenderOptions, Renderer};
 use raybeat::rig::Rig;
 use raybeat::scene::catalog;
@@ -46,13 +47,15 @@ pub struct RenderArgs {
     /// Disable the cone prepass.
     #[arg(long)]
     pub no_cone: bool,
+    /// Render exactly this ParamFrame (JSON, already resolved by a rig, e.g. one the server
+    /// sent to the page) instead of analysing a song; its `scene` wins over --scene.
+    #[arg(long, conflicts_with_all = ["song", "demo", "params"])]
+    pub frame: Option<PathBuf>,
 }
 
 /// Seconds of frames the rig is run over before a single frame, so smoothing is settled.
 const WARMUP_S: f64 = 2.0;
 
-// TEMPORARY until branch audio is merged: the analysis type.
-struct SongAnalysis { frames: Vec<ParamFrame>, duration_s: f64 }
 struct Song {
     analysis: SongAnalysis,
     fps: f32,
@@ -99,10 +102,20 @@ fn parse_overrides(items: &[String], rig: &Rig) -> Result<BTreeMap<String, f32>,
 }
 
 fn load_song(args: &RenderArgs) -> anyhow::Result<Option<Song>> {
-    if args.song.is_some() || args.demo {
-        return Err(Error::Unavailable("TEMPORARY: audio analysis not merged yet".into()).into());
-    }
-    Ok(None)
+    let audio = if let Some(path) = &args.song {
+        raybeat::audio::decode::decode_file(path)?
+    } else if args.demo {
+        raybeat::audio::demo::demo_song().audio.clone()
+    } else {
+        return Ok(None);
+    };
+    let cfg = AnalyzerConfig::default();
+    let bar = ProgressBar::new(100).with_message("analysing");
+    bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {percent}%").expect("static template"));
+    let analysis = analyze(&audio, &cfg, &mut |p| bar.set_position((p.clamp(0.0, 1.0) * 100.0) as u64))?;
+    bar.finish_and_clear();
+    let wav = raybeat::audio::decode::encode_wav_i16(&audio);
+    Ok(Some(Song { analysis, fps: cfg.fps, wav }))
 }
 
 enum Output {
@@ -125,7 +138,29 @@ fn classify(out: &Path) -> Result<Output, Error> {
     }
 }
 
+/// `--frame FILE`: one PNG of a given, already-resolved frame (the browser test compares the
+/// page's pixels with this).
+fn render_given_frame(path: &Path, args: &RenderArgs) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let frame: ParamFrame = serde_json::from_str(&text).map_err(|e| Error::bad_input(path.display().to_string(), format!("not a ParamFrame: {e}")))?;
+    let scene = if frame.scene.is_empty() { args.scene.clone() } else { frame.scene.clone() };
+    let def = catalog().require(&scene)?;
+    let (w, h) = parse_size(&args.size)?;
+    let Output::Png(out) = classify(&args.out)? else {
+        return Err(Error::bad_input("--out", "--frame renders one PNG").into());
+    };
+    let opts = RenderOptions { cone: !args.no_cone, ..Default::default() };
+    let (device, queue) = gpu::headless_device()?;
+    let img = Renderer::new(device, queue).render(&def.name, &frame, w, h, &opts)?;
+    compare::write_png(&out, w, h, &img.rgba)?;
+    eprintln!("wrote {} ({w}x{h}, scene {}, t = {:.3} s)", out.display(), def.name, frame.time);
+    Ok(())
+}
+
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
+    if let Some(path) = &args.frame {
+        return render_given_frame(path, &args);
+    }
     let def = catalog().require(&args.scene)?;
     let (w, h) = parse_size(&args.size)?;
     let output = classify(&args.out)?;
