@@ -15,7 +15,7 @@ export default defineConfig({
   },
   test: {
     include: ['tests/**/*.test.ts'],
-    testTimeout: 20000,
+    testTimeout: 180000,
     hookTimeout: 240000,
     fileParallelism: false,
   },

@@ -42,7 +42,7 @@ fn hash_to_unit(x: u32) -> f32 {
 // Hash of an integer cell id (given as floats) to [0, 1).
 fn hash_cell(c: vec3<f32>) -> f32 {
     let i = vec3<i32>(floor(c));
-    let h = hash_u32(u32(i.x) * 73856093u ^ u32(i.y) * 19349663u ^ u32(i.z) * 83492791u);
+    let h = hash_u32((u32(i.x) * 73856093u) ^ (u32(i.y) * 19349663u) ^ (u32(i.z) * 83492791u));
     return hash_to_unit(h);
 }
 

@@ -3,7 +3,7 @@ import { api } from './api';
 import { initGpu } from './gpu';
 import { FrameSocket } from './net';
 import { Player } from './player';
-import { createRenderer, type Renderer } from './renderer';
+import { createRenderer, setRenderScale, type Renderer } from './renderer';
 import { startFpgaView } from './fpga';
 import { startMic } from './mic';
 import type { Catalog, ParamsView, SongInfo } from './types';
@@ -181,4 +181,4 @@ const loop = (now: number) => {
 requestAnimationFrame(loop);
 
 // Hooks for the browser test (tests/browser.test.ts) and for people poking in the console.
-Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, selectSong, refreshSongs } });
+Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, selectSong, refreshSongs, setRenderScale } });

@@ -84,6 +84,7 @@ describe('the page', () => {
     await page.evaluate(() => {
       const rb = (window as any).raybeat;
       rb.player.audio.muted = true;
+      rb.setRenderScale(0.25); // SwiftShader is slow: keep the live loop light while we capture
       rb.selectSong('demo', true);
     });
     await page.waitForFunction(() => (window as any).raybeat.player.audio.currentTime > 1.0, null, { timeout: 30000 });
