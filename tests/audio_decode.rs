@@ -37,7 +37,7 @@ fn wav_in_every_sample_format_round_trips_within_its_quantisation() {
     let src = sine(44_100, 2, 0.25, 0.7);
     for (fmt, tol) in [
         (WavFormat::UInt8, 1.0 / 100.0),
-        (WavFormat::Int16, 1.0 / 30_000.0),
+        (WavFormat::Int16, 2.0 / 32_768.0), // we scale by 32767, symphonia by 32768
         (WavFormat::Int24, 1e-6),
         (WavFormat::Int32, 1e-6),
         (WavFormat::Float32, 0.0),
@@ -68,7 +68,8 @@ fn flac_mp3_and_ogg_vorbis_fixtures_decode_to_the_stereo_sine() {
         // 0.5 s, give or take codec padding.
         assert!((a.duration_s() - 0.5).abs() < 0.08, "{name}: {} s", a.duration_s());
         let peak = a.interleaved.iter().fold(0.0f32, |m, v| m.max(v.abs()));
-        assert!((0.3..0.7).contains(&peak), "{name}: peak {peak}");
+        // ffmpeg's sine source has amplitude 1/8, halved when the fixture was made: 0.0625.
+        assert!((0.05..0.08).contains(&peak), "{name}: peak {peak}");
     }
 }
 

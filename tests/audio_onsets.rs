@@ -28,6 +28,8 @@ fn clicks_give_one_onset_each_within_one_hop_at_every_sample_rate() {
         let secs = truth.last().unwrap() + 1.0;
         let s = analyze(&clicks(sr, secs, &truth, 0.5), &AnalyzerConfig::default(), &mut |_| {}).unwrap();
         let hop_s = onset_hop(sr) as f64 / sr as f64;
+        let errs: Vec<f64> = s.onsets.iter().zip(&truth).map(|(o, t)| o - t).collect();
+        println!("{sr} Hz: {} onsets, mean error {:.2} ms", s.onsets.len(), errs.iter().sum::<f64>() / errs.len().max(1) as f64 * 1e3);
         assert_eq!(s.onsets.len(), truth.len(), "{sr} Hz: {:?}", s.onsets);
         for (o, t) in s.onsets.iter().zip(&truth) {
             assert!((o - t).abs() <= hop_s, "{sr} Hz: onset {o:.4} for click {t:.4} (hop {hop_s:.4})");

@@ -19,7 +19,9 @@ fn click_tracks_from_60_to_200_bpm_give_tempo_within_1_percent_and_beat_f_1() {
         let s = run(&clicks(44_100, secs, &truth, 0.5), &AnalyzerConfig::default());
         let err = (s.tempo_bpm as f64 - bpm).abs() / bpm;
         let last = s.frames.last().unwrap().beat;
-        let f = beat_f(&truth, &s.beats);
+        // The clock keeps running after the last click: score up to half a beat after it.
+        let heard: Vec<f64> = s.beats.iter().copied().filter(|b| *b < truth.last().unwrap() + 30.0 / bpm).collect();
+        let f = beat_f(&truth, &heard);
         println!("{bpm} BPM: song tempo {:.2}, frame tempo {:.2} (conf {:.2}), beat F {f:.3}", s.tempo_bpm, last.bpm, last.confidence);
         assert!(err < 0.01, "{bpm} BPM estimated as {}", s.tempo_bpm);
         assert!(((last.bpm as f64 - bpm) / bpm).abs() < 0.01, "{bpm} BPM: frame tempo {}", last.bpm);
@@ -62,7 +64,9 @@ fn locked_bpm_is_reported_and_the_phase_still_follows_the_audio() {
     let cfg = AnalyzerConfig { lock_bpm: Some(100.0), ..Default::default() };
     let s = run(&clicks(44_100, 25.0, &truth, 0.5), &cfg);
     assert!(s.frames.iter().all(|f| f.beat.locked && f.beat.bpm == 100.0));
-    assert_eq!(beat_f(&truth, &s.beats), 1.0);
+    // The clock keeps running after the last click: score up to half a beat after it.
+    let heard: Vec<f64> = s.beats.iter().copied().filter(|b| *b < truth.last().unwrap() + 0.3).collect();
+    assert_eq!(beat_f(&truth, &heard), 1.0, "beats {:?}", s.beats);
 }
 
 #[test]

@@ -77,12 +77,15 @@ impl Mix {
         let start = (start_s * SR as f64).round() as usize;
         let len = (len_s * SR as f64) as usize;
         let (gl, gr) = ((1.0 - pan).sqrt(), pan.sqrt());
+        // A 10 ms fade at the end: a note cut off mid-swing would click (a false onset).
+        let fade = (0.01 * SR as f64) as usize;
         for i in 0..len {
             let idx = start + i;
             if idx >= self.l.len() {
                 break;
             }
-            let v = voice(i as f64 / SR as f64);
+            let tail = ((len - i) as f64 / fade as f64).min(1.0);
+            let v = voice(i as f64 / SR as f64) * tail;
             self.l[idx] += v * gl;
             self.r[idx] += v * gr;
         }

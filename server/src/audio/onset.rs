@@ -19,6 +19,8 @@ pub struct OnsetConfig {
     pub threshold_ratio: f32,
     pub threshold_floor: f32,
     pub median_window_s: f32,
+    /// ... or `floor + average_ratio * mean(flux over the previous 100 ms)` when larger.
+    pub average_ratio: f32,
     /// Minimum time between two onsets.
     pub min_interval_s: f32,
     /// Frequency range of the bins that vote (Hz).
@@ -30,10 +32,11 @@ impl Default for OnsetConfig {
     fn default() -> Self {
         OnsetConfig {
             log_gain: 1000.0,
-            threshold_ratio: 1.6,
-            threshold_floor: 0.08,
+            threshold_ratio: 2.0,
+            threshold_floor: 0.05,
             median_window_s: 0.3,
-            min_interval_s: 0.03,
+            average_ratio: 1.0,
+            min_interval_s: 0.05,
             lo_hz: 30.0,
             hi_hz: 16_000.0,
         }
@@ -72,14 +75,20 @@ pub struct OnsetDetector {
     spectrum: Spectrum,
     hop: usize,
     sample_rate: u32,
-    bins: (usize, usize),
-    prev_log: Vec<f32>,
+    /// Bin ranges the flux is measured on (one bin each).
+    bands: Vec<(usize, usize)>,
+    /// Log spectra of the last two hops (ring of 2), the reference is the older one.
+    prev_log: [Vec<f32>; 2],
+    cur_log: Vec<f32>,
     /// Ring of recent flux values for the median.
     recent: Vec<f32>,
     recent_pos: usize,
     sort_buf: Vec<f32>,
-    /// Flux and threshold of the last two hops: [n-2, n-1].
-    flux_hist: [f32; 2],
+    /// Ring of the flux over the last ~100 ms, for the moving-average part of the threshold.
+    short: Vec<f32>,
+    short_pos: usize,
+    /// Flux of the last hops, oldest first: [n-5, ..., n-1].
+    flux_hist: [f32; 5],
     thr_prev: f32,
     hops: u64,
     last_onset: f64,
@@ -93,25 +102,29 @@ impl OnsetDetector {
         let bin_hz = sample_rate as f32 / win as f32;
         let lo = ((cfg.lo_hz / bin_hz).ceil() as usize).max(1);
         let hi = ((cfg.hi_hz / bin_hz).floor() as usize).min(win / 2).max(lo + 1);
+        let bands: Vec<(usize, usize)> = (lo..hi).map(|k| (k, k + 1)).collect();
         let med_len = ((cfg.median_window_s as f64 * sample_rate as f64 / hop as f64).round() as usize).max(3);
         OnsetDetector {
             cfg,
             spectrum: Spectrum::new(win),
             hop,
             sample_rate,
-            bins: (lo, hi),
-            prev_log: vec![0.0; hi - lo],
+            prev_log: [vec![0.0; bands.len()], vec![0.0; bands.len()]],
+            cur_log: vec![0.0; bands.len()],
+            bands,
             recent: vec![0.0; med_len],
             recent_pos: 0,
             sort_buf: vec![0.0; med_len],
-            flux_hist: [0.0; 2],
+            short: vec![0.0; ((0.1 * sample_rate as f64 / hop as f64).round() as usize).max(2)],
+            short_pos: 0,
+            flux_hist: [0.0; 5],
             thr_prev: f32::INFINITY,
             hops: 0,
             last_onset: f64::NEG_INFINITY,
             // Where a click's flux peak falls relative to the end of the analysis window,
-            // measured on isolated clicks (tests/audio_onsets.rs pins it): with strong log
-            // compression the flux peaks when the click is a little way into the Hann window.
-            time_offset_s: 0.2 * win as f64 / sample_rate as f64,
+            // measured on isolated clicks (tests/audio_onsets.rs pins it): against the
+            // spectrum two hops back, the flux peaks when the click is about half-way in.
+            time_offset_s: 0.48 * win as f64 / sample_rate as f64,
         }
     }
 
@@ -142,18 +155,28 @@ impl OnsetDetector {
     /// Processes one hop whose window ends at `end_time` seconds (the time of its last sample + 1).
     pub fn process(&mut self, end_time: f64) -> FluxStep {
         let gain = self.cfg.log_gain;
-        let (lo, hi) = self.bins;
         let mags = self.spectrum.compute();
+        for (c, &(a, b)) in self.cur_log.iter_mut().zip(self.bands.iter()) {
+            let m = mags[a..b].iter().sum::<f32>() / (b - a) as f32;
+            *c = (1.0 + gain * m).ln();
+        }
+        // Difference against the spectrum two hops back, max-filtered over 3 bins (as in
+        // SuperFlux): noise and vibrato wiggle from hop to hop and bin to bin, so they no
+        // longer read as rises, while a real attack still rises in every bin.
+        let reference = &self.prev_log[(self.hops % 2) as usize];
+        let n = self.cur_log.len();
         let mut flux = 0.0f32;
-        for (p, &m) in self.prev_log.iter_mut().zip(mags[lo..hi].iter()) {
-            let l = (1.0 + gain * m).ln();
-            let d = l - *p;
+        for k in 0..n {
+            let r = reference[k].max(reference[k.saturating_sub(1)]).max(reference[(k + 1).min(n - 1)]);
+            let d = self.cur_log[k] - r;
             if d > 0.0 {
                 flux += d;
             }
-            *p = l;
         }
-        flux /= (hi - lo) as f32;
+        // The current spectrum replaces the older of the two stored ones.
+        let slot = (self.hops % 2) as usize;
+        self.prev_log[slot].copy_from_slice(&self.cur_log);
+        flux /= n as f32;
         if !flux.is_finite() {
             flux = 0.0;
         }
@@ -163,20 +186,27 @@ impl OnsetDetector {
         self.sort_buf.copy_from_slice(&self.recent);
         let mid = self.sort_buf.len() / 2;
         let (_, median, _) = self.sort_buf.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
-        let thr = self.cfg.threshold_floor + self.cfg.threshold_ratio * *median;
+        // Moving average of the last ~100 ms (before this hop): right after a strong onset it
+        // stays high, so the ragged decay of a noisy hit cannot fire a second onset.
+        let avg = self.short.iter().sum::<f32>() / self.short.len() as f32;
+        self.short[self.short_pos] = flux;
+        self.short_pos = (self.short_pos + 1) % self.short.len();
+        let thr = self.cfg.threshold_floor + (self.cfg.threshold_ratio * *median).max(self.cfg.average_ratio * avg);
 
         // The previous hop is a peak if it rose above its neighbours and its threshold.
-        let [f2, f1] = self.flux_hist;
+        let f1 = self.flux_hist[4];
+        let before = self.flux_hist[..4].iter().cloned().fold(0.0f32, f32::max);
         let hop_s = self.hop as f64 / self.sample_rate as f64;
         let mut onset = None;
-        if self.hops >= 2 && f1 > f2 && f1 >= flux && f1 > self.thr_prev {
+        if self.hops >= 2 && f1 > before && f1 >= flux && f1 > self.thr_prev {
             let t = end_time - hop_s - self.time_offset_s;
             if t - self.last_onset >= self.cfg.min_interval_s as f64 {
                 self.last_onset = t;
                 onset = Some(Onset { time: t.max(0.0), strength: f1 - self.thr_prev });
             }
         }
-        self.flux_hist = [f1, flux];
+        self.flux_hist.rotate_left(1);
+        self.flux_hist[4] = flux;
         self.thr_prev = thr;
         self.hops += 1;
         FluxStep { flux, above: (flux - thr).max(0.0), onset }

@@ -45,7 +45,7 @@ impl Default for TempoConfig {
             memory_s: 3.0,
             prior_bpm: 120.0,
             prior_octaves: 1.5,
-            double_ratio: 0.9,
+            double_ratio: 0.85,
             update_s: 0.05,
             warmup_s: 2.0,
             min_confidence: 0.1,
@@ -147,6 +147,17 @@ impl TempoEstimator {
         s / HARMONICS as f64
     }
 
+    /// Largest smoothed acf within one lag of `lag`: pulse trains whose period falls
+    /// between hops put their peaks on alternating neighbours.
+    fn peak_at(&self, lag: f64) -> f64 {
+        self.at(lag - 1.0).max(self.at(lag)).max(self.at(lag + 1.0))
+    }
+
+    /// Mean of [`Self::peak_at`] over 1..=HARMONICS beats (offset as in [`Self::comb`]).
+    fn peak_comb(&self, lag: f64, offset: f64) -> f64 {
+        (1..=HARMONICS).map(|h| self.peak_at((h as f64 + offset) * lag)).sum::<f64>() / HARMONICS as f64
+    }
+
     fn prior(&self, bpm: f64) -> f64 {
         let oct = (bpm / self.cfg.prior_bpm as f64).log2() / self.cfg.prior_octaves as f64;
         (-0.5 * oct * oct).exp()
@@ -169,7 +180,9 @@ impl TempoEstimator {
             self.confidence = 0.0;
             return;
         }
-        let (lo, hi) = (self.cfg.min_bpm as f64, self.cfg.max_bpm as f64);
+        // 2% of slack at both ends, so that a song at exactly 200 (or 60) BPM, whose
+        // estimate wobbles by a fraction of a BPM, is not pushed to its octave.
+        let (lo, hi) = (self.cfg.min_bpm as f64 * 0.98, self.cfg.max_bpm as f64 * 1.02);
         let mut best = (lo, f64::MIN);
         let mut b = lo;
         while b <= hi {
@@ -193,8 +206,8 @@ impl TempoEstimator {
         let mut bpm = fine;
         if 2.0 * bpm <= hi {
             let lag = self.lag_of(bpm);
-            let on = self.comb(lag, 0.0);
-            let off = self.comb(lag, -0.5);
+            let on = self.peak_comb(lag, 0.0);
+            let off = self.peak_comb(lag, -0.5);
             if on > 0.0 && off / on >= self.cfg.double_ratio as f64 {
                 bpm *= 2.0;
             }
