@@ -101,7 +101,13 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
             v["truth"] = serde_json::json!({ "beats": t.beats, "onsets": t.onsets, "tempi": t.tempi });
             v["scores"] = sc.clone();
         }
-        println!("{v}");
+        // A closed pipe (`| head`) is not an error worth a panic.
+        let mut out = std::io::stdout().lock();
+        if let Err(e) = writeln!(out, "{v}") {
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                return Err(e.into());
+            }
+        }
     } else {
         println!("{name}");
         println!("  duration     {:.2} s", song.duration_s);
