@@ -1,0 +1,78 @@
+# rtl/Makefile: lint, test, synth and the simulation harness of the raybeat GPU.
+#   make lint                    verilator --lint-only -Wall over every top (all scenes)
+#   make test                    float vectors (4 widths) + many-pixel frames vs the Rust model
+#   make synth SCENE=box [CORES=4] [FRAC=18]   yosys statistics of one scene's GPU
+#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir]   build the harness, prints its path
+SHELL := /bin/bash
+VERILATOR ?= verilator
+YOSYS ?= yosys
+SCENES := box crosses box_minus_sphere shapes menger sierpinski
+SCENE ?= box
+CORES ?= 4
+FRAC ?= 18
+OPT ?= -O3
+COPT ?= $(OPT)
+scene_id = $(strip $(if $(filter box,$(1)),0,$(if $(filter crosses,$(1)),1,$(if $(filter box_minus_sphere,$(1)),2,$(if $(filter shapes,$(1)),3,$(if $(filter menger,$(1)),4,$(if $(filter sierpinski,$(1)),5,bad)))))))
+INC := -Ifloat -Icommon -Ivector -Isdf -Iscenes -Imarch -Itop
+SRC := $(wildcard float/*.v common/*.v vector/*.v sdf/*.v scenes/*.v march/*.v top/*.v)
+BUILD ?= ../target/rtl
+VEC := ../tests/vectors
+
+.PHONY: lint test test-float test-gpu synth sim
+lint:
+	@for s in $(SCENES); do \
+	  $(VERILATOR) --lint-only -Wall lint.vlt $(INC) $(SRC) --top-module raybeat_top -GSCENE=$$(case $$s in box) echo 0;; crosses) echo 1;; box_minus_sphere) echo 2;; shapes) echo 3;; menger) echo 4;; sierpinski) echo 5;; esac) || exit 1; \
+	done
+	@for f in 10 14 23; do $(VERILATOR) --lint-only -Wall lint.vlt +define+FP_FRAC=$$f $(INC) $(SRC) --top-module raybeat_top -GSCENE=4 || exit 1; done
+	@$(VERILATOR) --lint-only -Wall -Wno-DECLFILENAME lint.vlt +define+TB_N=1 +define+TB_DIR=\"x\" $(INC) tb/tb_float.sv $(SRC) --top-module tb_float
+	@echo "lint: clean (6 scenes, 4 fraction widths, float testbench)"
+
+# ---- float blocks against the Rust model's vectors, bit for bit
+FLOAT_WIDTHS := 18 10 14 23
+test-float:
+	@for f in $(FLOAT_WIDTHS); do \
+	  n=$$(wc -l < $(VEC)/float_f$$f/add.hex); \
+	  $(VERILATOR) --binary -O1 --x-assign fast -Wno-fatal lint.vlt +define+FP_FRAC=$$f +define+TB_N=$$n +define+TB_DIR=\"$(abspath $(VEC))/float_f$$f\" \
+	    $(INC) tb/tb_float.sv $(SRC) --top-module tb_float -Mdir $(BUILD)/tb_float_f$$f -o tb_float >/dev/null || exit 1; \
+	  $(BUILD)/tb_float_f$$f/tb_float || exit 1; \
+	done
+
+# ---- many different pixels through the whole pipeline, every one against the model
+GPU_CASES := $(wildcard $(VEC)/gpu/*.regs)
+test-gpu:
+	@test -n "$(GPU_CASES)" || { echo "no GPU vectors in $(VEC)/gpu"; exit 1; }
+	@for r in $(GPU_CASES); do \
+	  base=$${r%.regs}; name=$$(basename $$base); scene=$$(head -1 $$r | sed 's/^# scene //;s/ .*//'); cores=$$(head -1 $$r | sed 's/.*cores //'); \
+	  $(MAKE) -s sim SCENE=$$scene CORES=$$cores OPT=-O1 >/dev/null || exit 1; \
+	  out=$(BUILD)/gpu-$$name.px; \
+	  ( grep -v '^#' $$r; echo "go $$(realpath -m $$out)"; echo quit ) | $(BUILD)/sim_$${scene}_c$${cores}_f18/harness > $(BUILD)/gpu-$$name.out || exit 1; \
+	  if ! head -c 200 $(BUILD)/gpu-$$name.out | head -1 | grep -q '^frame'; then echo "FAIL $$name: $$(head -1 $(BUILD)/gpu-$$name.out)"; exit 1; fi; \
+	  if ! cmp -s $$out $$base.px; then echo "FAIL $$name: pixels differ from the software model:"; diff $$base.px $$out | head -5; exit 1; fi; \
+	  stats=$$(head -1 $(BUILD)/gpu-$$name.out | cut -d' ' -f2-8); want=$$(cat $$base.stats); \
+	  if [ "$$stats" != "$$want" ]; then echo "FAIL $$name: stats '$$stats' != model '$$want'"; exit 1; fi; \
+	  echo "PASS gpu $$name: $$(wc -l < $$out) pixels and stats ($$stats) bit-exact with the software model"; \
+	done
+
+test: test-float test-gpu
+
+# ---- simulation harness (one per scene, cores and width)
+SIM_DIR = $(if $(OBJ),$(OBJ),$(BUILD)/sim_$(SCENE)_c$(CORES)_f$(FRAC))
+sim:
+	@test "$(call scene_id,$(SCENE))" != bad || { echo "unknown SCENE=$(SCENE) (one of: $(SCENES))"; exit 2; }
+	@mkdir -p $(SIM_DIR)
+	@$(VERILATOR) --cc --exe --build $(OPT) --x-assign fast --x-initial fast --noassert -Wno-fatal -j 2 \
+	  -CFLAGS "-DFP_FRAC_INFO=$(FRAC)" -MAKEFLAGS "OPT_FAST=$(COPT) OPT_SLOW=-O1 OPT_GLOBAL=-O2" lint.vlt +define+FP_FRAC=$(FRAC) $(INC) $(SRC) $(abspath sim/harness.cpp) \
+	  --top-module raybeat_top -GSCENE=$(call scene_id,$(SCENE)) -GCORES=$(CORES) -Mdir $(SIM_DIR) -o harness >$(SIM_DIR)/build.log 2>&1 \
+	  || { tail -20 $(SIM_DIR)/build.log; exit 1; }
+	@echo $(abspath $(SIM_DIR))/harness
+
+# ---- yosys: coarse-grained cells (adders, multipliers, muxes), flip-flop and memory bits
+synth:
+	@test "$(call scene_id,$(SCENE))" != bad || { echo "unknown SCENE=$(SCENE)"; exit 2; }
+	@mkdir -p $(BUILD)
+	@$(YOSYS) -q -l $(BUILD)/synth_$(SCENE)_c$(CORES)_f$(FRAC).log -p "\
+	  read_verilog -sv -DFP_FRAC=$(FRAC) $(INC) $(SRC); \
+	  chparam -set SCENE $(call scene_id,$(SCENE)) -set CORES $(CORES) gpu_core; \
+	  hierarchy -top gpu_core; proc; flatten; opt -full; wreduce; memory; opt -full; \
+	  tee -o $(BUILD)/synth_$(SCENE)_c$(CORES)_f$(FRAC).stat stat -width" >/dev/null
+	@python3 sim/synth_summary.py $(BUILD)/synth_$(SCENE)_c$(CORES)_f$(FRAC).stat $(SCENE) $(CORES) $(FRAC)
