@@ -2,7 +2,8 @@
 #   make lint                    verilator --lint-only -Wall over every top (all scenes)
 #   make test                    float vectors (4 widths) + many-pixel frames vs the Rust model
 #   make synth SCENE=box [CORES=4] [FRAC=18]   yosys statistics of one scene's GPU
-#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir]   build the harness, prints its path
+#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0]   build the harness, print its path
+# Builds go to ../target/fpga-sim, shared with the server's model cache (server/src/fpga/model.rs).
 SHELL := /bin/bash
 VERILATOR ?= verilator
 YOSYS ?= yosys
@@ -15,10 +16,10 @@ COPT ?= $(OPT)
 scene_id = $(strip $(if $(filter box,$(1)),0,$(if $(filter crosses,$(1)),1,$(if $(filter box_minus_sphere,$(1)),2,$(if $(filter shapes,$(1)),3,$(if $(filter menger,$(1)),4,$(if $(filter sierpinski,$(1)),5,bad)))))))
 INC := -Ifloat -Icommon -Ivector -Isdf -Iscenes -Imarch -Itop
 SRC := $(wildcard float/*.v common/*.v vector/*.v sdf/*.v scenes/*.v march/*.v top/*.v)
-BUILD ?= ../target/rtl
+BUILD ?= ../target/fpga-sim
 VEC := ../tests/vectors
 
-.PHONY: lint test test-float test-gpu synth sim
+.PHONY: lint test test-float test-gpu test-gpu-all synth sim
 lint:
 	@for s in $(SCENES); do \
 	  $(VERILATOR) --lint-only -Wall lint.vlt $(INC) $(SRC) --top-module raybeat_top -GSCENE=$$(case $$s in box) echo 0;; crosses) echo 1;; box_minus_sphere) echo 2;; shapes) echo 3;; menger) echo 4;; sierpinski) echo 5;; esac) || exit 1; \
@@ -38,14 +39,16 @@ test-float:
 	done
 
 # ---- many different pixels through the whole pipeline, every one against the model
-GPU_CASES := $(wildcard $(VEC)/gpu/*.regs)
+# the default set covers every block (menger: box, wrap, cross, levels; box_c2: another core
+# count, the iteration cap, fog, shading) in 3 builds; test-gpu-all runs every scene (7 builds)
+GPU_CASES ?= $(VEC)/gpu/box_c4.regs $(VEC)/gpu/box_c2_cap_shade.regs $(VEC)/gpu/menger_c4.regs
 test-gpu:
 	@test -n "$(GPU_CASES)" || { echo "no GPU vectors in $(VEC)/gpu"; exit 1; }
 	@for r in $(GPU_CASES); do \
 	  base=$${r%.regs}; name=$$(basename $$base); scene=$$(head -1 $$r | sed 's/^# scene //;s/ .*//'); cores=$$(head -1 $$r | sed 's/.*cores //'); \
-	  $(MAKE) -s sim SCENE=$$scene CORES=$$cores OPT=-O1 >/dev/null || exit 1; \
+	  $(MAKE) -s sim SCENE=$$scene CORES=$$cores COPT=-O0 OBJ=$(BUILD)/sim_$${scene}_c$${cores}_f18_O0 >/dev/null || exit 1; \
 	  out=$(BUILD)/gpu-$$name.px; \
-	  ( grep -v '^#' $$r; echo "go $$(realpath -m $$out)"; echo quit ) | $(BUILD)/sim_$${scene}_c$${cores}_f18/harness > $(BUILD)/gpu-$$name.out || exit 1; \
+	  ( grep -v '^#' $$r; echo "go $$(realpath -m $$out)"; echo quit ) | $(BUILD)/sim_$${scene}_c$${cores}_f18_O0/harness > $(BUILD)/gpu-$$name.out || exit 1; \
 	  if ! head -c 200 $(BUILD)/gpu-$$name.out | head -1 | grep -q '^frame'; then echo "FAIL $$name: $$(head -1 $(BUILD)/gpu-$$name.out)"; exit 1; fi; \
 	  if ! cmp -s $$out $$base.px; then echo "FAIL $$name: pixels differ from the software model:"; diff $$base.px $$out | head -5; exit 1; fi; \
 	  stats=$$(head -1 $(BUILD)/gpu-$$name.out | cut -d' ' -f2-8); want=$$(cat $$base.stats); \
@@ -54,6 +57,9 @@ test-gpu:
 	done
 
 test: test-float test-gpu
+
+test-gpu-all:
+	@$(MAKE) -s test-gpu GPU_CASES="$(wildcard $(VEC)/gpu/*.regs)"
 
 # ---- simulation harness (one per scene, cores and width)
 SIM_DIR = $(if $(OBJ),$(OBJ),$(BUILD)/sim_$(SCENE)_c$(CORES)_f$(FRAC))

@@ -1,1 +1,2 @@
 //! api subsystem (see lib.rs for the map).
+pub mod fpga_ws;

@@ -2,6 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod bench;
+pub mod fpga;
+
 #[derive(Parser, Debug)]
 #[command(name = "raybeat", version, about = "Music-driven ray-marched visuals: analysis, rendering, live server, FPGA model")]
 pub struct Cli {
@@ -11,8 +14,15 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// The FPGA GPU: render on the Verilator model, write RTL test vectors.
+    Fpga(fpga::FpgaArgs),
+    /// Benchmarks that print tables.
+    Bench(bench::Bench),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {}
+    match cli.command {
+        Command::Fpga(a) => fpga::run(a),
+        Command::Bench(b) => bench::run(b),
+    }
 }

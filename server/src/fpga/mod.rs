@@ -1,1 +1,26 @@
-//! fpga subsystem (see lib.rs for the map).
+//! fpga: the ray-marching GPU's software twin and the driver of its Verilator model.
+//!
+//! * [`float`]     bit-exact model of the RTL's 1.8.18 float (and other fraction widths)
+//! * [`arith`]     the arithmetic trait the model is written against (RTL float or f32)
+//! * [`sdf`]       the SDF blocks and scenes, in the RTL's operation order
+//! * [`gpu`]       ray generator, marching step, colour and the ring's cycle count
+//! * [`latency`]   the RTL's pipeline latencies (checked against the harness)
+//! * [`registers`] the register file, filled from a `ParamFrame`
+//! * [`reference`] the f32 WGSL reference render (wgpu, lavapipe) for fidelity
+//! * [`vectors`]   test vectors for the RTL testbenches
+//! * [`model`]     build and drive the Verilator harness
+//! * [`service`]   `FpgaService`: one model per scene for the server
+
+pub mod arith;
+pub mod float;
+pub mod gpu;
+pub mod latency;
+pub mod model;
+pub mod reference;
+pub mod registers;
+pub mod sdf;
+pub mod service;
+pub mod vectors;
+
+pub use registers::Registers;
+pub use service::{FpgaFrame, FpgaService};

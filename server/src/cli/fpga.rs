@@ -1,0 +1,331 @@
+//! `raybeat fpga ...`: render a frame on the Verilator GPU model (or its software twin) and
+//! write the RTL test vectors.
+
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use raybeat::fpga::float::{Fmt, FP27};
+use raybeat::fpga::gpu::render_fp;
+use raybeat::fpga::model::{build, default_cache_dir, Harness, ModelSpec};
+use raybeat::fpga::registers::Registers;
+use raybeat::fpga::sdf::FpgaScene;
+use raybeat::fpga::vectors::{write_float_vectors, COMMITTED, SEED};
+use raybeat::{Error, ParamFrame};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct FpgaArgs {
+    #[command(subcommand)]
+    pub cmd: FpgaCommand,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum FpgaCommand {
+    /// Render one frame on the Verilator model and print its cycle count.
+    Render(RenderArgs),
+    /// Write the float test vectors (and the GPU frame vectors) the RTL testbenches check.
+    Vectors {
+        /// Output folder.
+        #[arg(long, default_value = "tests/vectors")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Scene: box, crosses, box_minus_sphere, shapes, menger, sierpinski.
+    #[arg(long)]
+    pub scene: String,
+    /// Song time in seconds (drives the frame the registers come from).
+    #[arg(long, default_value_t = 0.0)]
+    pub time: f64,
+    /// Analyse this song for the frame (needs the audio analyzer).
+    #[arg(long)]
+    pub song: Option<PathBuf>,
+    /// Use the bundled demo song.
+    #[arg(long, conflicts_with = "song")]
+    pub demo: bool,
+    /// Frame size WxH, at most 640x480.
+    #[arg(long, default_value = "640x480")]
+    pub size: String,
+    /// Chained marching cores of the model (8 meets the source's cycle counts).
+    #[arg(long, default_value_t = 8)]
+    pub cores: u32,
+    /// Use the source design's fixed camera, (-3,-4,-5) looking at the origin, 53° FOV.
+    #[arg(long)]
+    pub source_camera: bool,
+    /// Render on the bit-exact software model instead of Verilator.
+    #[arg(long)]
+    pub software: bool,
+    /// Output PNG.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn parse_size(s: &str) -> raybeat::Result<(u32, u32)> {
+    let bad = || Error::bad_input("--size", format!("'{s}' is not WxH with 1x1 <= WxH <= 640x480"));
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    if w == 0 || h == 0 || w > 640 || h > 480 {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+/// The registers for a render: the source camera, or those of the frame at `time`.
+fn registers(a: &RenderArgs, scene: FpgaScene, w: u32, h: u32) -> anyhow::Result<Registers> {
+    if !a.time.is_finite() || a.time < 0.0 {
+        return Err(Error::bad_input("--time", "must be a finite number of seconds >= 0").into());
+    }
+    if a.song.is_some() || a.demo {
+        return Err(Error::Unavailable("--song/--demo need the audio analyzer, which is not merged into this branch yet; use --time with the silent frame".into()).into());
+    }
+    if a.source_camera {
+        return Ok(Registers::source_camera(scene, w, h));
+    }
+    let mut frame = ParamFrame::silent(a.time);
+    // until the rig is merged: the source's eye, slowly orbiting with song time
+    let ang = 0.2 * a.time as f32;
+    let (s, c) = ang.sin_cos();
+    frame.camera.eye = [-3.0 * c + 5.0 * s, -4.0, -5.0 * c - 3.0 * s];
+    frame.camera.fov_y = 2.0 * (0.5f32).atan();
+    let mut r = Registers::from_frame(&frame, scene.name());
+    let fov = frame.camera.fov_y;
+    r.width = w;
+    r.height = h;
+    r.zplane = (h as f32 / 2.0) / (fov / 2.0).tan();
+    Ok(r)
+}
+
+fn write_png(path: &PathBuf, w: u32, h: u32, rgb: Vec<u8>) -> anyhow::Result<()> {
+    let img = image::RgbImage::from_raw(w, h, rgb).context("frame size mismatch")?;
+    img.save(path).map_err(|e| Error::Io { path: path.clone(), source: std::io::Error::other(e) })?;
+    Ok(())
+}
+
+pub fn run(args: FpgaArgs) -> anyhow::Result<()> {
+    match args.cmd {
+        FpgaCommand::Render(a) => {
+            let scene = FpgaScene::parse(&a.scene)?;
+            let (w, h) = parse_size(&a.size)?;
+            if !(1..=16).contains(&a.cores) {
+                return Err(Error::bad_input("--cores", "must be 1..16").into());
+            }
+            let regs = registers(&a, scene, w, h)?;
+            regs.validate()?;
+            let bits = regs.bits(FP27);
+            let t0 = Instant::now();
+            let (rgb, cycles, reentries, mean_iter, what) = if a.software {
+                let f = render_fp(scene, &bits, a.cores);
+                let m = f.mean_iterations();
+                (f.rgb(), f.cycles, f.reentries, m, "software model")
+            } else {
+                let exe = build(ModelSpec { scene, cores: a.cores, frac: 18, quick_build: false }, &default_cache_dir())?;
+                let mut hs = Harness::spawn(&exe)?;
+                let f = hs.render(&bits, None)?;
+                let m = f.mean_iterations();
+                (f.rgb, f.cycles, f.reentries, m, "Verilator model")
+            };
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            write_png(&a.out, w, h, rgb)?;
+            println!("{cycles} cycles");
+            eprintln!(
+                "{} {}x{} on the {what} ({} cores): {cycles} cycles, {reentries} re-entries, {mean_iter:.2} steps per pixel, {ms:.0} ms -> {}",
+                scene.name(),
+                w,
+                h,
+                a.cores,
+                a.out.display()
+            );
+            Ok(())
+        }
+        FpgaCommand::Vectors { out } => {
+            for (frac, n) in COMMITTED {
+                let d = write_float_vectors(&out, Fmt::new(frac), n, SEED)?;
+                println!("{}", d.display());
+            }
+            for d in raybeat::fpga::vectors::write_gpu_vectors(&out)? {
+                println!("{}", d.display());
+            }
+            Ok(())
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// raybeat bench fpga
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Sections to run: speed, cores, fidelity (comma separated).
+    #[arg(long, default_value = "speed,cores,fidelity")]
+    pub sections: String,
+    /// Frames per Verilator measurement (the median is reported).
+    #[arg(long, default_value_t = 3)]
+    pub frames: usize,
+    /// Core counts for the Verilator speed table.
+    #[arg(long, default_value = "4,8")]
+    pub speed_cores: String,
+    /// Frame size of the fidelity comparison.
+    #[arg(long, default_value = "320x240")]
+    pub fidelity_size: String,
+    /// Also run yosys for the cell counts of the fidelity table.
+    #[arg(long)]
+    pub synth: bool,
+}
+
+/// The source design's simulation speed and cycle counts (reference-notes.md).
+const SOURCE_FPS: f64 = 0.6;
+const SOURCE_CYCLES_BOX: u64 = 673_933;
+const SOURCE_CYCLES_CROSSES: u64 = 1_132_145;
+
+/// Cameras used by the fidelity table: the source's for box and crosses, close-ups otherwise.
+pub fn bench_registers(scene: FpgaScene, w: u32, h: u32) -> Registers {
+    let mut r = Registers::source_camera(scene, w, h);
+    let eye = match scene {
+        FpgaScene::Box | FpgaScene::Crosses => return r,
+        FpgaScene::BoxMinusSphere => [2.5, 2.0, 3.0],
+        FpgaScene::Shapes => [3.0, 2.0, -4.0],
+        FpgaScene::Menger => [-1.8, 1.3, 2.4],
+        FpgaScene::Sierpinski => [1.6, 1.2, 2.6],
+    };
+    r.eye = eye;
+    r.look_at = raybeat::fpga::registers::look_at(eye, [0.0; 3], [0.0, 1.0, 0.0]).expect("fixed camera");
+    r.zplane = h as f32 * 0.8;
+    r
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn parse_list(s: &str, what: &str) -> raybeat::Result<Vec<u32>> {
+    s.split(',').map(|x| x.trim().parse().map_err(|_| Error::bad_input(what, format!("'{x}' is not a number")))).collect()
+}
+
+pub fn bench(a: BenchArgs) -> anyhow::Result<()> {
+    let sections: Vec<&str> = a.sections.split(',').map(str::trim).collect();
+    for s in &sections {
+        if !["speed", "cores", "fidelity"].contains(s) {
+            return Err(Error::bad_input("--sections", format!("unknown section '{s}' (speed, cores, fidelity)")).into());
+        }
+    }
+    if a.frames == 0 {
+        return Err(Error::bad_input("--frames", "must be at least 1").into());
+    }
+    if sections.contains(&"speed") {
+        bench_speed(&parse_list(&a.speed_cores, "--speed-cores")?, a.frames)?;
+    }
+    if sections.contains(&"cores") {
+        bench_cores();
+    }
+    if sections.contains(&"fidelity") {
+        let (w, h) = parse_size(&a.fidelity_size)?;
+        bench_fidelity(w, h, a.synth)?;
+    }
+    Ok(())
+}
+
+fn bench_speed(cores: &[u32], frames: usize) -> anyhow::Result<()> {
+    println!("## Verilator speed at 640x480, source camera and thresholds (median of {frames} frames)\n");
+    println!("fps from the simulator's own CPU time (user + system, /proc), wall time beside it: on a busy machine wall time includes waiting for a core.\n");
+    println!("| scene | cores | cycles/frame | source cycles | CPU s/frame | fps (CPU) | x source 0.6 fps | wall s/frame | Mcycles/s (CPU) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (scene, source_cycles) in [(FpgaScene::Box, SOURCE_CYCLES_BOX), (FpgaScene::Crosses, SOURCE_CYCLES_CROSSES)] {
+        for &c in cores {
+            let exe = build(ModelSpec { scene, cores: c, frac: 18, quick_build: false }, &default_cache_dir())?;
+            let mut hs = Harness::spawn(&exe)?;
+            let bits = Registers::source_camera(scene, 640, 480).bits(FP27);
+            let mut times = Vec::new();
+            let mut cpu = Vec::new();
+            let mut cycles = 0;
+            for _ in 0..frames {
+                let c0 = hs.cpu_seconds().unwrap_or(0.0);
+                let t0 = Instant::now();
+                let f = hs.render(&bits, None)?;
+                times.push(t0.elapsed().as_secs_f64());
+                cpu.push(hs.cpu_seconds().unwrap_or(0.0) - c0);
+                cycles = f.cycles;
+            }
+            let (t, tc) = (median(times), median(cpu).max(0.01));
+            println!(
+                "| {} | {c} | {cycles} | {source_cycles} | {tc:.2} | {:.2} | {:.2} | {t:.2} | {:.2} |",
+                scene.name(),
+                1.0 / tc,
+                1.0 / tc / SOURCE_FPS,
+                cycles as f64 / tc / 1e6
+            );
+        }
+    }
+    println!();
+    Ok(())
+}
+
+fn bench_cores() {
+    println!("## Cycles per frame against chained cores, 640x480, source camera (cycle-exact software model of the ring)\n");
+    println!("| cores | trip (box) | box cycles | box re-entries | trip (crosses) | crosses cycles | crosses re-entries |");
+    println!("|---|---|---|---|---|---|---|");
+    for c in 1..=8 {
+        let fb = render_fp(FpgaScene::Box, &Registers::source_camera(FpgaScene::Box, 640, 480).bits(FP27), c);
+        let fc = render_fp(FpgaScene::Crosses, &Registers::source_camera(FpgaScene::Crosses, 640, 480).bits(FP27), c);
+        println!("| {c} | {} | {} | {} | {} | {} | {} |", fb.trip, fb.cycles, fb.reentries, fc.trip, fc.cycles, fc.reentries);
+    }
+    println!();
+}
+
+fn synth_cells(scene: FpgaScene, frac: u32) -> Option<String> {
+    let out = std::process::Command::new("make")
+        .args(["-s", "-C"])
+        .arg(raybeat::fpga::model::rtl_dir())
+        .args(["synth", &format!("SCENE={}", scene.name()), "CORES=1", &format!("FRAC={frac}")])
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    // synth_summary.py prints "cells N mul M ff F mem B"
+    text.lines().find(|l| l.starts_with("cells")).map(|l| l.to_string())
+}
+
+fn bench_fidelity(w: u32, h: u32, synth: bool) -> anyhow::Result<()> {
+    use raybeat::fpga::arith::{Arith, Fp};
+    use raybeat::fpga::gpu::{fp_regs, march_pixel, Status};
+    use raybeat::fpga::reference::Reference;
+    println!("## Fidelity against the f32 WGSL reference (lavapipe), {w}x{h}\n");
+    println!("hit-mask agreement: pixels where both say hit or both say not-hit; depth error: mean |depth - f32 depth| over pixels both hit.\n");
+    println!("| scene | fraction bits | hit-mask agreement | mean depth error | mean steps | f32 mean steps |{}", if synth { " yosys (1 core): cells / $mul / FF bits / mem bits |" } else { "" });
+    println!("|---|---|---|---|---|---|{}", if synth { "---|" } else { "" });
+    let reference = Reference::new()?;
+    for scene in FpgaScene::ALL {
+        let regs = bench_registers(scene, w, h);
+        let want = reference.render(scene, &regs)?;
+        let f32_steps = want.iter().map(|p| f64::from(p.iter)).sum::<f64>() / want.len() as f64;
+        for frac in [10, 14, 18, 23] {
+            let fmt = Fmt::new(frac);
+            let bits = regs.bits(fmt);
+            let mr = fp_regs(&bits);
+            let (mut agree, mut both, mut err, mut steps) = (0u64, 0u64, 0f64, 0u64);
+            for (i, r) in want.iter().enumerate() {
+                let (x, y) = (i as u32 % w, i as u32 / w);
+                let (st, it, d) = march_pixel(Fp(fmt), scene, &mr, w, h, x, y);
+                steps += u64::from(it);
+                let (hit, rhit) = (st == Status::Hit, r.status == Status::Hit);
+                agree += u64::from(hit == rhit);
+                if hit && rhit {
+                    both += 1;
+                    err += (Fp(fmt).to_f64(d) - f64::from(r.depth)).abs();
+                }
+            }
+            let n = want.len() as f64;
+            let cells = if synth { format!(" {} |", synth_cells(scene, frac).unwrap_or_else(|| "yosys failed".into())) } else { String::new() };
+            println!(
+                "| {} | {frac} | {:.2}% | {:.5} | {:.2} | {f32_steps:.2} |{cells}",
+                scene.name(),
+                100.0 * agree as f64 / n,
+                if both > 0 { err / both as f64 } else { 0.0 },
+                steps as f64 / n
+            );
+        }
+    }
+    println!();
+    Ok(())
+}

@@ -1,0 +1,32 @@
+//! The vectors committed under tests/vectors (read by `make -C rtl test`) are exactly what
+//! the bit-exact model writes today: the RTL is checked against the current model.
+
+use raybeat::fpga::float::Fmt;
+use raybeat::fpga::vectors::{float_dir, float_vectors, COMMITTED, SEED};
+use std::path::Path;
+
+#[test]
+fn committed_float_vectors_equal_the_model_output() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/vectors");
+    for (frac, n) in COMMITTED {
+        let f = Fmt::new(frac);
+        for (op, text) in float_vectors(f, n, SEED) {
+            let p = float_dir(&root, f).join(format!("{op}.hex"));
+            let committed = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e} (run `cargo run -- fpga vectors`)", p.display()));
+            assert!(committed == text, "{} is stale: run `cargo run -- fpga vectors`", p.display());
+            assert_eq!(text.lines().count(), n);
+        }
+    }
+}
+
+#[test]
+fn committed_gpu_frame_vectors_equal_the_model_output() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/vectors/gpu");
+    let files = raybeat::fpga::vectors::gpu_vector_files();
+    assert!(files.len() >= 21, "every scene plus the cap/shade case");
+    for (name, text) in files {
+        let p = root.join(&name);
+        let committed = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e} (run `cargo run -- fpga vectors`)", p.display()));
+        assert!(committed == text, "{} is stale: run `cargo run -- fpga vectors`", p.display());
+    }
+}
