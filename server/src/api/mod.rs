@@ -6,6 +6,7 @@
 //! (`fpga_ws.rs`) and the built page (`web/dist`).
 
 pub mod error;
+pub mod fpga_ws;
 pub mod json;
 pub mod library;
 pub mod openapi;
@@ -64,6 +65,8 @@ pub struct AppState {
     pub params_tx: broadcast::Sender<ParamsView>,
     /// The newest frame any session produced (drives the FPGA view).
     pub latest_frame: Arc<watch::Sender<Arc<ParamFrame>>>,
+    /// The Verilator GPU models (built per scene on first use, restarted when they crash).
+    pub fpga: Arc<crate::fpga::FpgaService>,
 }
 
 impl AppState {
@@ -92,7 +95,8 @@ impl AppState {
         }
         let (params_tx, _) = broadcast::channel(64);
         let (latest, _) = watch::channel(Arc::new(ParamFrame::silent(0.0)));
-        Ok(AppState { config: Arc::new(config), library, params: Arc::new(RwLock::new(params)), params_tx, latest_frame: Arc::new(latest) })
+        let fpga = Arc::new(crate::fpga::FpgaService::new(config.data_dir.join("fpga-models")));
+        Ok(AppState { config: Arc::new(config), library, params: Arc::new(RwLock::new(params)), params_tx, latest_frame: Arc::new(latest), fpga })
     }
 }
 
@@ -119,6 +123,7 @@ routes! {
     patch "/api/params" => params::patch_params,
     get "/api/openapi.json" => openapi::openapi_json,
     get "/api/ws" => ws::ws_handler,
+    get "/api/fpga/ws" => fpga_socket,
 }
 
 /// The whole application.
@@ -141,6 +146,20 @@ async fn no_page() -> impl IntoResponse {
         axum::http::StatusCode::NOT_FOUND,
         Html("<!doctype html><title>raybeat</title><h1>raybeat</h1><p>The page is not built: run <code>npm run build</code> (scripts/run.sh does) and reload. The API is at <a href=\"/api/openapi.json\">/api/openapi.json</a>.</p>"),
     )
+}
+
+#[derive(serde::Deserialize, utoipa::IntoParams)]
+pub struct FpgaQuery {
+    /// FPGA scene (box, lattice, cube_minus_sphere, menger, sierpinski, ...; see docs/fpga.md).
+    pub scene: String,
+}
+
+/// Frames of the Verilator GPU model driven by the newest live ParamFrame (docs/fpga.md).
+#[utoipa::path(get, path = "/api/fpga/ws", params(FpgaQuery), responses((status = 101, description = "WebSocket upgrade: binary RBF1 frames and JSON stats")))]
+pub async fn fpga_socket(ws: axum::extract::WebSocketUpgrade, axum::extract::Query(q): axum::extract::Query<FpgaQuery>, State(st): State<AppState>) -> axum::response::Response {
+    let frames = st.latest_frame.subscribe();
+    let service = st.fpga.clone();
+    ws.on_upgrade(move |socket| fpga_ws::serve_socket(socket, q.scene, frames, service))
 }
 
 #[utoipa::path(get, path = "/api/health", responses((status = 200, description = "server is up")))]

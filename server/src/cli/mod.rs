@@ -7,6 +7,7 @@ mod bench;
 mod bench_analysis;
 mod bench_render;
 mod bench_server;
+mod fpga;
 mod render;
 mod scenes;
 mod serve;
@@ -28,6 +29,8 @@ pub enum Command {
     Render(render::RenderArgs),
     /// List the scene catalog.
     Scenes(scenes::ScenesArgs),
+    /// The FPGA GPU: render on the Verilator model, write RTL test vectors.
+    Fpga(fpga::FpgaArgs),
     /// Benchmarks (print tables).
     Bench(bench::Bench),
 }
@@ -38,6 +41,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Serve(a) => serve::run(a),
         Command::Render(a) => render::run(a),
         Command::Scenes(a) => scenes::run(a),
+        Command::Fpga(a) => fpga::run(a),
         Command::Bench(a) => bench::run(a),
     }
 }
