@@ -4,7 +4,8 @@
 # summary line; this script ends with one line per step and exits non-zero if any failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-export NODEVICE_SELECT=1 CARGO_TERM_COLOR=never
+# RAYBEAT_REQUIRE_GPU: the render tests fail (instead of skipping) without the lavapipe adapter.
+export NODEVICE_SELECT=1 CARGO_TERM_COLOR=never RAYBEAT_REQUIRE_GPU=1
 
 scripts/setup.sh || { echo "test: setup failed"; exit 1; }
 
@@ -23,6 +24,8 @@ step "cargo test" cargo test --no-fail-fast
 if [ -f rtl/Makefile ]; then step "rtl lint+test" make -C rtl lint test; fi
 if grep -q '"test"' package.json 2>/dev/null; then
   step "web build" npm run build
+  # cargo test already built target/debug/raybeat (integration tests need the binary)
+  [ -x target/debug/raybeat ] || step "server binary for the browser test" cargo build --bin raybeat
   step "web + browser tests" npm test
 fi
 
