@@ -25,8 +25,8 @@ lint:
 	  $(VERILATOR) --lint-only -Wall lint.vlt $(INC) $(SRC) --top-module raybeat_top -GSCENE=$$(case $$s in box) echo 0;; crosses) echo 1;; box_minus_sphere) echo 2;; shapes) echo 3;; menger) echo 4;; sierpinski) echo 5;; esac) || exit 1; \
 	done
 	@for f in 10 14 23; do $(VERILATOR) --lint-only -Wall lint.vlt +define+FP_FRAC=$$f $(INC) $(SRC) --top-module raybeat_top -GSCENE=4 || exit 1; done
-	@$(VERILATOR) --lint-only -Wall -Wno-DECLFILENAME lint.vlt +define+TB_N=1 +define+TB_DIR=\"x\" $(INC) tb/tb_float.sv $(SRC) --top-module tb_float
-	@echo "lint: clean (6 scenes, 4 fraction widths, float testbench)"
+	@$(VERILATOR) --lint-only --timing -Wall -Wno-DECLFILENAME -Wno-UNUSEDSIGNAL -Wno-BLKSEQ lint.vlt +define+TB_N=1 +define+TB_DIR=\"x\" $(INC) tb/tb_float.sv $(SRC) --top-module tb_float
+	@echo "lint: clean (6 scenes, 4 fraction widths; testbench with its unused-field and blocking-counter warnings waived)"
 
 # ---- float blocks against the Rust model's vectors, bit for bit
 FLOAT_WIDTHS := 18 10 14 23

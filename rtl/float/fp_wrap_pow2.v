@@ -25,7 +25,10 @@ module fp_wrap_pow2 (
   // keep the low k+FB bits, sign-extended from bit k+FB-1
   wire [5:0] top = 6'(FB) + {2'b00, i_k} - 6'd1;
   wire [XW-1:0] low_mask = ({XW{1'b1}} >> (6'(XW - 1) - top));
-  wire neg = fixed[top];
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire [63:0] fixed64 = {{(64-XW){1'b0}}, fixed};  // index space for any top < 64
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire neg = fixed64[top];
   wire [XW-1:0] wrapped = neg ? (fixed | ~low_mask) : (fixed & low_mask);
   wire [XW-1:0] wmag = neg ? -wrapped : wrapped;
   `include "lead_one.vh"
