@@ -32,7 +32,7 @@ fn verilator_frames_match_the_software_model_pixel_for_pixel_and_cycle_for_cycle
         let bits = camera(scene, eye, 36, 20).bits(FP27);
         let dir = tempfile::tempdir().unwrap();
         let rec = dir.path().join("px.txt");
-        let sim = h.render(&bits, Some(&rec)).unwrap();
+        let sim = h.render(&bits, Some(rec.as_path())).unwrap();
         let model = render_fp(scene, &bits, 4);
         let got = std::fs::read_to_string(&rec).unwrap();
         let want = records(&model);

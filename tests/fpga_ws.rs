@@ -56,7 +56,7 @@ async fn each_new_param_frame_yields_an_rgb_frame_and_its_statistics() {
     tx.send(Arc::new(g)).unwrap();
     let Message::Binary(b2) = next(&mut ws).await else { panic!("second frame") };
     assert_eq!(u64::from_le_bytes(b2[8..16].try_into().unwrap()), 8);
-    assert_ne!(b2[HEADER_LEN..], b[HEADER_LEN..], "the palette changed");
+    assert_ne!(&b2[HEADER_LEN..], &b[HEADER_LEN..], "the palette changed");
 }
 
 #[tokio::test]
