@@ -2,6 +2,8 @@
 
 use clap::{Parser, Subcommand};
 
+mod mood;
+
 #[derive(Parser, Debug)]
 #[command(name = "raybeat", version, about = "Music-driven ray-marched visuals: analysis, rendering, live server, FPGA model")]
 pub struct Cli {
@@ -11,8 +13,12 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Mood of a song (label, energy, valence, key, timeline) and the mood model's tools.
+    Mood(mood::MoodArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {}
+    match cli.command {
+        Command::Mood(args) => mood::run(args),
+    }
 }

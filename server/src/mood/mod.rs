@@ -1,1 +1,29 @@
-//! mood subsystem (see lib.rs for the map).
+//! Mood from the audio itself (no Spotify features): frame and window features, key and
+//! mode from a chromagram, energy and valence, the 2-10-3 MLP, and the six visual
+//! configurations with dwell, hysteresis and beat-aligned blending. See docs/mood.md.
+//!
+//! * [`frames`]    streaming per-hop spectral features and chroma
+//! * [`features`]  window / song summaries (loudness, onsets, tempo, key, ...)
+//! * [`key`]       Krumhansl-Kessler key profiles, MIREX key score
+//! * [`affect`]    energy and valence formulas
+//! * [`mlp`], [`baselines`], [`dataset`], [`model`], [`eval`]  classifier, data and scoring
+//! * [`configs`], [`selector`], [`tracker`]  the visual configurations and the live tracker
+//! * [`song`]      offline analysis of a whole song; [`corpus`] the rendered data set
+
+pub mod affect;
+pub mod baselines;
+pub mod configs;
+pub mod corpus;
+pub mod dataset;
+pub mod eval;
+pub mod features;
+pub mod frames;
+pub mod key;
+pub mod mlp;
+pub mod model;
+pub mod selector;
+pub mod song;
+pub mod tracker;
+
+pub use song::{analyze_mono, Section, SongMood};
+pub use tracker::MoodTracker;

@@ -1,0 +1,191 @@
+//! Key and mode from a chromagram: Pearson correlation with the 24 rotations of the
+//! Krumhansl-Kessler probe-tone profiles; the MIREX weighted key score for evaluation.
+
+use serde::{Deserialize, Serialize};
+
+/// Krumhansl & Kessler (1982) probe-tone ratings, C major and C minor.
+pub const KK_MAJOR: [f32; 12] = [6.35, 2.23, 3.48, 2.33, 4.38, 4.09, 2.52, 5.19, 2.39, 3.66, 2.29, 2.88];
+pub const KK_MINOR: [f32; 12] = [6.33, 2.68, 3.52, 5.38, 2.60, 3.53, 2.54, 4.75, 3.98, 2.69, 3.34, 3.17];
+
+pub const PITCH_NAMES: [&str; 12] = ["C", "C#", "D", "Eb", "E", "F", "F#", "G", "Ab", "A", "Bb", "B"];
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    Major,
+    Minor,
+}
+
+/// A key: tonic pitch class (0 = C) and mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Key {
+    pub tonic: u8,
+    pub mode: Mode,
+}
+
+impl Key {
+    /// "A minor", "Eb major".
+    pub fn name(&self) -> String {
+        let m = match self.mode {
+            Mode::Major => "major",
+            Mode::Minor => "minor",
+        };
+        format!("{} {}", PITCH_NAMES[self.tonic as usize % 12], m)
+    }
+
+    /// Parses "A minor", "F# major", "Bb minor" (sharps or flats; case-insensitive mode).
+    pub fn parse(s: &str) -> Option<Key> {
+        let mut it = s.split_whitespace();
+        let (name, mode) = (it.next()?, it.next()?);
+        if it.next().is_some() {
+            return None;
+        }
+        let mut chars = name.chars();
+        let base = match chars.next()?.to_ascii_uppercase() {
+            'C' => 0,
+            'D' => 2,
+            'E' => 4,
+            'F' => 5,
+            'G' => 7,
+            'A' => 9,
+            'B' => 11,
+            _ => return None,
+        };
+        let mut pc: i32 = base;
+        for c in chars {
+            pc += match c {
+                '#' => 1,
+                'b' => -1,
+                _ => return None,
+            };
+        }
+        let mode = match mode.to_ascii_lowercase().as_str() {
+            "major" => Mode::Major,
+            "minor" => Mode::Minor,
+            _ => return None,
+        };
+        Some(Key { tonic: pc.rem_euclid(12) as u8, mode })
+    }
+}
+
+/// The result of matching a chroma vector against the 24 profiles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct KeyEstimate {
+    pub key: Key,
+    /// Correlation of the best key, -1..1.
+    pub confidence: f32,
+    /// Best major correlation minus best minor correlation, -2..2: > 0 leans major.
+    pub mode_margin: f32,
+}
+
+fn pearson(x: &[f32; 12], y: &[f32; 12]) -> f32 {
+    let mx = x.iter().sum::<f32>() / 12.0;
+    let my = y.iter().sum::<f32>() / 12.0;
+    let (mut num, mut dx, mut dy) = (0.0, 0.0, 0.0);
+    for i in 0..12 {
+        let (a, b) = (x[i] - mx, y[i] - my);
+        num += a * b;
+        dx += a * a;
+        dy += b * b;
+    }
+    let den = (dx * dy).sqrt();
+    if den > 1e-12 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
+/// Best of the 24 keys for a chroma vector; `None` when the chroma is flat (silence, noise).
+pub fn estimate_key(chroma: &[f32; 12]) -> Option<KeyEstimate> {
+    let max = chroma.iter().cloned().fold(0.0f32, f32::max);
+    let min = chroma.iter().cloned().fold(f32::INFINITY, f32::min);
+    if !(max > 1e-9) || (max - min) < 1e-6 * max {
+        return None;
+    }
+    let mut best: Option<(f32, Key)> = None;
+    let (mut best_major, mut best_minor) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
+    for tonic in 0..12u8 {
+        for (mode, profile) in [(Mode::Major, &KK_MAJOR), (Mode::Minor, &KK_MINOR)] {
+            let mut rotated = [0.0f32; 12];
+            for (pc, r) in rotated.iter_mut().enumerate() {
+                *r = profile[(pc + 12 - tonic as usize) % 12];
+            }
+            let r = pearson(chroma, &rotated);
+            match mode {
+                Mode::Major => best_major = best_major.max(r),
+                Mode::Minor => best_minor = best_minor.max(r),
+            }
+            if best.map_or(true, |(b, _)| r > b) {
+                best = Some((r, Key { tonic, mode }));
+            }
+        }
+    }
+    best.map(|(confidence, key)| KeyEstimate { key, confidence, mode_margin: best_major - best_minor })
+}
+
+/// MIREX key score of an estimate against the reference: 1 same key, 0.5 a fifth away
+/// (same mode, either direction), 0.3 relative major/minor, 0.2 parallel, else 0.
+pub fn mirex_score(estimate: Key, reference: Key) -> f32 {
+    let up = (estimate.tonic as i32 - reference.tonic as i32).rem_euclid(12);
+    match (estimate.mode, reference.mode) {
+        _ if estimate == reference => 1.0,
+        (a, b) if a == b && (up == 7 || up == 5) => 0.5,
+        // relative: the minor tonic lies 9 semitones above the major tonic
+        (Mode::Minor, Mode::Major) if up == 9 => 0.3,
+        (Mode::Major, Mode::Minor) if up == 3 => 0.3,
+        (a, b) if a != b && up == 0 => 0.2,
+        _ => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn key_names_round_trip_and_accept_flats() {
+        for tonic in 0..12 {
+            for mode in [Mode::Major, Mode::Minor] {
+                let k = Key { tonic, mode };
+                assert_eq!(Key::parse(&k.name()), Some(k));
+            }
+        }
+        assert_eq!(Key::parse("A# minor"), Key::parse("Bb minor"));
+        assert_eq!(Key::parse("H major"), None);
+        assert_eq!(Key::parse("C lydian"), None);
+    }
+
+    #[test]
+    fn the_rotated_profile_is_found_as_its_own_key() {
+        for tonic in 0..12u8 {
+            for (mode, p) in [(Mode::Major, KK_MAJOR), (Mode::Minor, KK_MINOR)] {
+                let mut c = [0.0; 12];
+                for pc in 0..12 {
+                    c[pc] = p[(pc + 12 - tonic as usize) % 12];
+                }
+                let e = estimate_key(&c).unwrap();
+                assert_eq!(e.key, Key { tonic, mode });
+                assert!((e.confidence - 1.0).abs() < 1e-5);
+            }
+        }
+        assert!(estimate_key(&[0.0; 12]).is_none());
+        assert!(estimate_key(&[1.0; 12]).is_none());
+    }
+
+    #[test]
+    fn mirex_weights_follow_the_standard_table() {
+        let c = Key::parse("C major").unwrap();
+        let s = |k: &str| mirex_score(Key::parse(k).unwrap(), c);
+        assert_eq!(s("C major"), 1.0);
+        assert_eq!(s("G major"), 0.5);
+        assert_eq!(s("F major"), 0.5);
+        assert_eq!(s("A minor"), 0.3);
+        assert_eq!(s("C minor"), 0.2);
+        assert_eq!(s("D major"), 0.0);
+        assert_eq!(s("E minor"), 0.0);
+        let a = Key::parse("A minor").unwrap();
+        assert_eq!(mirex_score(c, a), 0.3);
+        assert_eq!(mirex_score(Key::parse("E minor").unwrap(), a), 0.5);
+    }
+}
