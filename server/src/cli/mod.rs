@@ -2,6 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+mod analyze;
+mod bench;
+mod bench_analysis;
 mod mood;
 
 #[derive(Parser, Debug)]
@@ -13,12 +16,21 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Analyse a song (or the built-in demo) and print a summary or JSON
+    Analyze(analyze::AnalyzeArgs),
+    /// Benchmarks that print a table
+    Bench {
+        #[command(subcommand)]
+        cmd: bench::BenchCommand,
+    },
     /// Mood of a song (label, energy, valence, key, timeline) and the mood model's tools.
     Mood(mood::MoodArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Analyze(a) => analyze::run(a),
+        Command::Bench { cmd } => bench::run(cmd),
         Command::Mood(args) => mood::run(args),
     }
 }

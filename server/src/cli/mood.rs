@@ -102,12 +102,25 @@ fn analyze(args: &MoodArgs) -> anyhow::Result<()> {
         Some(p) => ModelFile::load(p)?,
         None => ModelFile::shipped(),
     };
-    let _ = model;
-    anyhow::bail!(raybeat::Error::bad_input("mood", "give an audio FILE or --demo (or a subcommand: train, features, eval)"))
+    let decoded;
+    let audio = if args.demo {
+        &raybeat::audio::demo::demo_song().audio
+    } else if let Some(path) = &args.file {
+        decoded = raybeat::audio::decode::decode_file(path)?;
+        &decoded
+    } else {
+        anyhow::bail!(raybeat::Error::bad_input("mood", "give an audio FILE or --demo (or a subcommand: train, features, eval)"));
+    };
+    let m = raybeat::mood::song::analyze_mono_with(&audio.mono(), audio.sample_rate, &model.weights)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&m)?);
+    } else {
+        print_song(&m);
+    }
+    Ok(())
 }
 
 /// Human-readable summary of a song's mood.
-#[allow(dead_code)]
 pub fn print_song(m: &SongMood) {
     println!("mood     {}  (happy {:.2}, sad {:.2}, angry {:.2})", m.label, m.probs[0], m.probs[1], m.probs[2]);
     println!("energy   {:.2}   valence {:.2}   configuration {}", m.energy, m.valence, m.config_id);

@@ -25,5 +25,5 @@ pub mod selector;
 pub mod song;
 pub mod tracker;
 
-pub use song::{analyze_mono, Section, SongMood};
+pub use song::{analyze_mono, analyze_song, Section, SongMood};
 pub use tracker::MoodTracker;

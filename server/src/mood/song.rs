@@ -107,3 +107,8 @@ pub fn analyze_mono_with(mono: &[f32], sample_rate: u32, model: &Mlp) -> Result<
 pub fn analyze_mono(mono: &[f32], sample_rate: u32) -> Result<SongMood> {
     analyze_mono_with(mono, sample_rate, &super::model::ModelFile::shipped().weights)
 }
+
+/// Mood of decoded audio (mixed to mono) with the shipped model.
+pub fn analyze_song(audio: &crate::audio::decode::DecodedAudio) -> Result<SongMood> {
+    analyze_mono(&audio.mono(), audio.sample_rate)
+}
