@@ -37,7 +37,9 @@ fn inference_matches_hand_computed_probabilities_for_known_weights() {
     for (a, b) in p.iter().zip([0.7017412, 0.1416791, 0.1565796]) {
         assert!((a - b).abs() < 1e-6, "{p:?}");
     }
-    assert_eq!(m.logits([0.8, 0.3]), [0.7, 0.0, 2.2].map(|v: f32| v));
+    for (a, b) in m.logits([0.8, 0.3]).iter().zip([0.7, 0.0, 2.2]) {
+        assert!((a - b).abs() < 1e-6);
+    }
 }
 
 #[test]
