@@ -8,6 +8,7 @@ mod bench_analysis;
 mod bench_render;
 mod bench_server;
 mod fpga;
+mod mood;
 mod render;
 mod scenes;
 mod serve;
@@ -31,6 +32,8 @@ pub enum Command {
     Scenes(scenes::ScenesArgs),
     /// The FPGA GPU: render on the Verilator model, write RTL test vectors.
     Fpga(fpga::FpgaArgs),
+    /// Mood of a song (label, energy, valence, key, timeline) and the mood model's tools.
+    Mood(mood::MoodArgs),
     /// Benchmarks (print tables).
     Bench(bench::Bench),
 }
@@ -42,6 +45,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Render(a) => render::run(a),
         Command::Scenes(a) => scenes::run(a),
         Command::Fpga(a) => fpga::run(a),
+        Command::Mood(a) => mood::run(a),
         Command::Bench(a) => bench::run(a),
     }
 }

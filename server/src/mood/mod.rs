@@ -1,22 +1,29 @@
-//! mood subsystem. PLACEHOLDER until the `mood` branch lands: the tracker reports the
-//! "unknown" mood and the default visual configuration; nothing is estimated here yet.
-use crate::frame::ParamFrame;
+//! Mood from the audio itself (no Spotify features): frame and window features, key and
+//! mode from a chromagram, energy and valence, the 2-10-3 MLP, and the six visual
+//! configurations with dwell, hysteresis and beat-aligned blending. See docs/mood.md.
+//!
+//! * [`frames`]    streaming per-hop spectral features and chroma
+//! * [`features`]  window / song summaries (loudness, onsets, tempo, key, ...)
+//! * [`key`]       Krumhansl-Kessler key profiles, MIREX key score
+//! * [`affect`]    energy and valence formulas
+//! * [`mlp`], [`baselines`], [`dataset`], [`model`], [`eval`]  classifier, data and scoring
+//! * [`configs`], [`selector`], [`tracker`]  the visual configurations and the live tracker
+//! * [`song`]      offline analysis of a whole song; [`corpus`] the rendered data set
 
-#[derive(serde::Serialize, Debug, Clone)]
-pub struct SongMood {
-    pub label: String,
-}
+pub mod affect;
+pub mod baselines;
+pub mod configs;
+pub mod corpus;
+pub mod dataset;
+pub mod eval;
+pub mod features;
+pub mod frames;
+pub mod key;
+pub mod mlp;
+pub mod model;
+pub mod selector;
+pub mod song;
+pub mod tracker;
 
-pub struct MoodTracker;
-
-impl MoodTracker {
-    pub fn new(_sample_rate: u32) -> Self {
-        MoodTracker
-    }
-    pub fn push(&mut self, _mono: &[f32]) {}
-    pub fn apply(&mut self, _frame: &mut ParamFrame) {}
-}
-
-pub fn analyze_song(_audio: &crate::audio::decode::DecodedAudio) -> crate::Result<SongMood> {
-    Err(crate::Error::Unavailable("mood estimation is not built yet".into()))
-}
+pub use song::{analyze_mono, analyze_song, Section, SongMood};
+pub use tracker::MoodTracker;
