@@ -46,7 +46,13 @@ pub fn configuration(id: u8) -> Visual {
 
 /// Blend two configurations: numbers interpolate; channels and scenes switch at the middle.
 pub fn blend(from: &Visual, to: &Visual, t: f32) -> Visual {
-    let t = t.clamp(0.0, 1.0);
+    // The ends are exact, so a finished blend shows the configuration bit for bit.
+    if !(t > 0.0) {
+        return from.clone();
+    }
+    if t >= 1.0 {
+        return to.clone();
+    }
     let mix = |a: f32, b: f32| a + (b - a) * t;
     let late = t >= 0.5;
     Visual {

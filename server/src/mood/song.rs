@@ -83,8 +83,8 @@ pub fn analyze_mono_with(mono: &[f32], sample_rate: u32, model: &Mlp) -> Result<
     let per = (SECTION_S * fr).round() as usize;
     let mut timeline = Vec::new();
     for (i, chunk) in frames.chunks(per.max(1)).enumerate() {
-        // A short tail (under half a section) joins nothing and is left out.
-        if chunk.len() * 2 < per && i > 0 {
+        // A tail shorter than 2 s is too short for tempo and key, and is left out.
+        if (chunk.len() as f32) < 2.0 * fr && i > 0 {
             break;
         }
         let start = i as f32 * SECTION_S;
