@@ -213,7 +213,10 @@ mod tests {
         assert!((sd_cross(a, repeat(a, [8.0, 8.3, 3.0], 3), 0.5) + 0.2).abs() < 1e-5);
         // the Menger sponge's centre is a hole: positive distance at the origin
         assert!(sd_menger(a, [0.0; 3], 3) > 0.0);
-        assert!(sd_menger(a, [0.9, 0.9, 0.9], 3) < 0.0);
+        // (0.95, 0.95, 0.95) stays in the corner cube at every level: solid. (0.9, 0.9, 0.9) is
+        // the centre of a level-3 sub-cube (local coordinate 0.1 at that level): carved out.
+        assert!(sd_menger(a, [0.95, 0.95, 0.95], 3) < 0.0);
+        assert!(sd_menger(a, [0.9, 0.9, 0.9], 3) > 0.0);
     }
 
     #[test]
