@@ -46,6 +46,11 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
             .await
             .with_context(|| format!("cannot bind {}", config.addr))?;
         let addr = listener.local_addr()?;
+        // Frames are small writes at 60 Hz: without TCP_NODELAY, Nagle's algorithm holds a
+        // frame until the previous one is acknowledged (tens of ms with delayed ACKs).
+        let listener = axum::serve::ListenerExt::tap_io(listener, |tcp| {
+            let _ = tcp.set_nodelay(true);
+        });
         if !config.web_dir.join("index.html").is_file() {
             eprintln!("raybeat: note: {} has no built page; run `npm run build`", config.web_dir.display());
         }
