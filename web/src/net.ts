@@ -26,6 +26,8 @@ export class FrameSocket {
   /** Receipt lag of the last frames in ms (server send stamp to arrival). */
   lagMs = 0;
   framesReceived = 0;
+  /** Song id of the newest frame (`live` in microphone mode). */
+  lastSong = '';
   live = false;
 
   constructor(private readonly url: string, private readonly ev: NetEvents) {
@@ -51,6 +53,7 @@ export class FrameSocket {
       switch (msg.type) {
         case 'frame':
           this.framesReceived++;
+          this.lastSong = msg.song;
           this.lagMs = Date.now() - msg.sent_at_ms;
           this.frames.push({ time: msg.frame.time, index: msg.frame.index, frame: msg.frame, globals: msg.globals });
           break;

@@ -64,7 +64,7 @@ beforeAll(async () => {
   browser = await chromium.launch({
     executablePath: '/usr/bin/chromium',
     ignoreDefaultArgs: true,
-    args: ['--headless=new', '--no-sandbox', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--disable-quic', `--user-data-dir=${mkdtempSync(join(tmpdir(), 'raybeat-chromium-'))}`, '--remote-debugging-pipe', '--no-startup-window', '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-angle=swiftshader', '--autoplay-policy=no-user-gesture-required'],
+    args: ['--headless=new', '--no-sandbox', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--disable-quic', `--user-data-dir=${mkdtempSync(join(tmpdir(), 'raybeat-chromium-'))}`, '--remote-debugging-pipe', '--no-startup-window', '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-angle=swiftshader', '--autoplay-policy=no-user-gesture-required', '--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream'],
   });
   page = await browser.newPage({ viewport: { width: 640, height: 400 } });
   page.on('console', (m) => m.type() === 'error' && console.error('page:', m.text()));
@@ -130,5 +130,17 @@ describe('the page', () => {
     const mae = meanAbsDiff(c.rgba, ref.rgba);
     console.log(`page vs headless (${c.frame.scene}, t=${(c.frame.time as number).toFixed(3)} s): MAE ${mae.toFixed(3)}/255`);
     expect(mae).toBeLessThanOrEqual(3);
+  });
+
+  it('microphone mode streams PCM to the server and draws live frames', async () => {
+    // chromium's fake capture device (a beeping tone) stands in for a microphone.
+    await page.click('#mic');
+    await page.waitForFunction(() => (window as any).raybeat.socket.lastSong === 'live', null, { timeout: 30000 });
+    // The fake device beeps about once a second: some live frame must carry its level.
+    await page.waitForFunction(() => {
+      const d = (window as any).raybeat.socket.frames.at(1e9);
+      return d && d.frame.levels.all > 0.01;
+    }, null, { timeout: 15000, polling: 20 });
+    await page.click('#mic');
   });
 });
