@@ -39,7 +39,7 @@ module scene_sdf #(
       wire vb, vs;
       sdf_box u_b (.clk(clk), .i_valid(i_valid), .i_p(i_p), .i_b({p0, p0, p0}), .o_valid(vb), .o_d(db));
       sdf_sphere u_s (.clk(clk), .i_valid(i_valid), .i_p(i_p), .i_r(p1), .o_valid(vs), .o_d(ds));
-      sdf_difference #(.LAT_A(`SDF_BOX_LAT), .LAT_B(`SDF_SPHERE_LAT)) u_op (
+      sdf_combine #(.OP(`SDF_OP_DIFFERENCE), .LAT_A(`SDF_BOX_LAT), .LAT_B(`SDF_SPHERE_LAT)) u_op (
           .clk(clk), .i_valid((`SDF_BOX_LAT >= `SDF_SPHERE_LAT) ? vb : vs), .i_a(db), .i_b(ds), .o_valid(o_valid), .o_d(o_d));
     end else if (SCENE == `SCENE_SHAPES) begin : g_shapes
       localparam integer LAT_I = `SDF_OP_LAT(`SDF_BOX_LAT, `SDF_SPHERE_LAT);
@@ -47,10 +47,10 @@ module scene_sdf #(
       wire vb, vs, vi, vp;
       sdf_box u_b (.clk(clk), .i_valid(i_valid), .i_p(i_p), .i_b({p0, p0, p0}), .o_valid(vb), .o_d(db));
       sdf_sphere u_s (.clk(clk), .i_valid(i_valid), .i_p(i_p), .i_r(p1), .o_valid(vs), .o_d(ds));
-      sdf_intersection #(.LAT_A(`SDF_BOX_LAT), .LAT_B(`SDF_SPHERE_LAT)) u_i (
+      sdf_combine #(.OP(`SDF_OP_INTERSECTION), .LAT_A(`SDF_BOX_LAT), .LAT_B(`SDF_SPHERE_LAT)) u_i (
           .clk(clk), .i_valid((`SDF_BOX_LAT >= `SDF_SPHERE_LAT) ? vb : vs), .i_a(db), .i_b(ds), .o_valid(vi), .o_d(di));
       sdf_plane u_p (.clk(clk), .i_valid(i_valid), .i_p(i_p), .i_h(p2), .o_valid(vp), .o_d(dp));
-      sdf_union #(.LAT_A(LAT_I), .LAT_B(`SDF_PLANE_LAT)) u_u (
+      sdf_combine #(.OP(`SDF_OP_UNION), .LAT_A(LAT_I), .LAT_B(`SDF_PLANE_LAT)) u_u (
           .clk(clk), .i_valid((LAT_I >= `SDF_PLANE_LAT) ? vi : vp), .i_a(di), .i_b(dp), .o_valid(o_valid), .o_d(o_d));
     end else if (SCENE == `SCENE_MENGER) begin : g_menger
       sdf_menger #(.LEVELS(`MENGER_LEVELS)) u (.clk(clk), .i_valid(i_valid), .i_p(i_p), .o_valid(o_valid), .o_d(o_d));

@@ -11,6 +11,10 @@
 `define SDF_CROSS_LAT `FP_ADD_LAT
 `define SDF_REPEAT_LAT `FP_WRAP_LAT
 `define SDF_OP_LAT(a, b) `MAX2(a, b)
+// sdf_combine operators
+`define SDF_OP_UNION 0
+`define SDF_OP_INTERSECTION 1
+`define SDF_OP_DIFFERENCE 2
 // one Menger level: scale, wrap, cross distance, divide by the scale
 `define SDF_MENGER_LEVEL_LAT (`FP_MUL_LAT + `FP_WRAP_LAT + `FP_ADD_LAT + `FP_MUL_LAT)
 `define SDF_MENGER_LAT `MAX2(`SDF_BOX_LAT, `SDF_MENGER_LEVEL_LAT)
