@@ -81,13 +81,20 @@ pub fn build(spec: ModelSpec, cache_dir: &Path) -> Result<PathBuf> {
     }
     let out = cache_dir.join(spec.dir_name());
     let exe = out.join("harness");
+    // Tests run in parallel threads and several processes (cargo test, make -C rtl test) share
+    // the cache: while one links `harness`, another must not find the half-written file and
+    // exec it (EACCES / ETXTBSY). One exclusive file lock per model directory serialises the
+    // check-and-build; the holder is released when `_lock` drops.
+    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+    let lock_path = out.join(".build.lock");
+    let _lock = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(&lock_path).map_err(|e| Error::io(&lock_path, e))?;
+    _lock.lock().map_err(|e| Error::io(&lock_path, e))?;
     if let (Ok(m), true) = (std::fs::metadata(&exe).and_then(|m| m.modified()), exe.is_file()) {
         if m > newest_source(&rtl) {
             return Ok(exe);
         }
     }
     check_verilator()?;
-    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     let res = Command::new("make")
         .arg("-s")
         .arg("-C")
