@@ -87,8 +87,9 @@ fn clicks(period: f32, secs: f32, amp: f32) -> Vec<f32> {
         .collect()
 }
 
+/// Regression for the integer-lag tempo defect: at 22050 Hz (43.07 frames/s) the beat period
+/// of 120 BPM is 21.53 frames and the old autocorrelation read this track as 60 BPM.
 #[test]
-#[ignore = "known defect: the integer-lag autocorrelation reads a 120 BPM click track at 43.07 frames/s as 60 BPM (docs/mood.md)"]
 fn a_click_track_at_120_bpm_has_its_tempo_and_two_onsets_a_second() {
     let f = features(&clicks(0.5, 12.0, 0.8));
     assert!((f.tempo_bpm - 120.0).abs() < 3.0, "tempo {}", f.tempo_bpm);

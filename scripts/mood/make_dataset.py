@@ -46,12 +46,12 @@ DULL = [42, 48, 49, 52, 71, 89]          # cello, strings, slow strings, choir, 
 HARSH = [29, 30, 61, 62, 80, 81]         # overdriven/distorted guitar, brass, square/saw leads
 
 # The cue rules: each mood is a region of performance-cue space (Juslin & Laukka 2004,
-# table of acoustic cues: happiness = major, fast, moderately loud, bright, staccato;
+# table of acoustic cues: happiness = major, fast, moderately loud to loud, bright, staccato;
 # sadness = minor, slow, soft, dull, legato, no percussion; anger = minor, fast, loud,
 # harsh/sharp timbre, sharp attacks, percussion).
 CUE_RULES = {
-    "happy": dict(mode="major", bpm=(96, 150), velocity=(68, 100), programs=BRIGHT,
-                  articulation=(0.5, 0.85), drums_p=0.5, drum_velocity=(60, 85)),
+    "happy": dict(mode="major", bpm=(96, 150), velocity=(68, 127), programs=BRIGHT,
+                  articulation=(0.5, 0.85), drums_p=0.5, drum_velocity=(60, 110)),
     "sad": dict(mode="minor", bpm=(48, 76), velocity=(35, 62), programs=DULL,
                 articulation=(0.95, 1.0), drums_p=0.0, drum_velocity=(0, 0)),
     "angry": dict(mode="minor", bpm=(118, 172), velocity=(100, 127), programs=HARSH,

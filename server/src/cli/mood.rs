@@ -45,6 +45,9 @@ pub enum MoodAction {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Compare tempo and key methods on the TRAINING renderings only (rows with
+    /// split=test are skipped before their audio is read).
+    Variants { renders: PathBuf },
     /// Accuracy of the MLP and the simpler models on held-out pieces, and the key score.
     Eval {
         features: PathBuf,
@@ -59,6 +62,7 @@ pub fn run(args: MoodArgs) -> anyhow::Result<()> {
     match args.action {
         Some(MoodAction::Train { data, out, seed, epochs }) => train(&data, &out, TrainConfig { seed, epochs, ..TrainConfig::default() }),
         Some(MoodAction::Features { renders, out }) => features(&renders, &out),
+        Some(MoodAction::Variants { renders }) => variants(&renders),
         Some(MoodAction::Eval { features, epochs, learning_rate }) => {
             let cfg = TrainConfig { epochs, learning_rate, ..TrainConfig::default() };
             let text = std::fs::read_to_string(&features).map_err(|e| raybeat::Error::io(&features, e))?;
@@ -94,6 +98,17 @@ fn features(renders: &Path, out: &Path) -> anyhow::Result<()> {
     })?;
     std::fs::write(out, text).map_err(|e| raybeat::Error::io(out, e))?;
     println!("wrote {}", out.display());
+    Ok(())
+}
+
+fn variants(renders: &Path) -> anyhow::Result<()> {
+    let data = raybeat::mood::variants::load_training(renders, Path::new("."), |i, n| {
+        if i % 50 == 0 || i == n {
+            eprintln!("training renderings {i}/{n}");
+        }
+    })?;
+    println!("{}", raybeat::mood::variants::tempo_table(&data));
+    print!("{}", raybeat::mood::variants::key_table(&data));
     Ok(())
 }
 

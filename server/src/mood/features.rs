@@ -2,15 +2,12 @@
 //! serves a 10-second live window and a whole song.
 
 use super::frames::FrameFeatures;
-use super::key::{estimate_key, KeyEstimate};
+use super::key::{estimate_key_with, KeyEstimate, KeyMethod};
+pub use super::tempo::tempo;
 use serde::{Deserialize, Serialize};
 
 /// Frames below this level (dBFS) are silence: left out of dynamic range and averages.
 const SILENCE_DB: f32 = -70.0;
-/// Tempo search range and prior (log-Gaussian around 120 BPM, one octave wide).
-const TEMPO_MIN: f32 = 60.0;
-const TEMPO_MAX: f32 = 180.0;
-const TEMPO_PRIOR_BPM: f32 = 120.0;
 
 /// Audio features of a stretch of music. Every field is finite.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -29,13 +26,13 @@ pub struct Features {
     pub rolloff_hz: f32,
     /// Mean onset strength (rectified log-magnitude flux per frame).
     pub flux: f32,
-    /// Tempo from the autocorrelation of the onset strength, BPM (60-180).
+    /// Tempo from the autocorrelation of the onset strength, BPM (range in `tempo::TempoMethod::SHIPPED`).
     pub tempo_bpm: f32,
     /// Height of the tempo peak, autocorrelation normalised by lag 0, 0..1.
     pub tempo_confidence: f32,
     /// Mean attack sharpness (see `FrameFeatures::attack`), 0..~1.
     pub percussiveness: f32,
-    /// Summed chroma, normalised to a maximum of 1.
+    /// Summed chroma (as `KeyMethod::SHIPPED` sums it), normalised to a maximum of 1.
     pub chroma: [f32; 12],
     /// Key from the chroma; `None` for silence or flat chroma.
     pub key: Option<KeyEstimate>,
@@ -75,31 +72,6 @@ pub fn onset_frames(flux: &[f32], frame_rate: f32) -> Vec<usize> {
     out
 }
 
-/// Tempo (BPM) and confidence from the onset-strength autocorrelation, with a
-/// log-Gaussian prior so that the octave nearest 120 BPM wins between equal peaks.
-pub fn tempo(flux: &[f32], frame_rate: f32) -> (f32, f32) {
-    let n = flux.len();
-    let mean = flux.iter().sum::<f32>() / n.max(1) as f32;
-    let x: Vec<f32> = flux.iter().map(|v| v - mean).collect();
-    let r0: f32 = x.iter().map(|v| v * v).sum();
-    let lag_min = (60.0 * frame_rate / TEMPO_MAX).floor().max(1.0) as usize;
-    let lag_max = (60.0 * frame_rate / TEMPO_MIN).ceil() as usize;
-    if r0 <= 1e-9 || n < lag_max * 2 {
-        return (TEMPO_PRIOR_BPM, 0.0);
-    }
-    let mut best = (TEMPO_PRIOR_BPM, 0.0f32, f32::NEG_INFINITY);
-    for lag in lag_min..=lag_max {
-        let r: f32 = (0..n - lag).map(|i| x[i] * x[i + lag]).sum::<f32>() / r0;
-        let bpm = 60.0 * frame_rate / lag as f32;
-        let octaves = (bpm / TEMPO_PRIOR_BPM).log2();
-        let score = r * (-0.5 * octaves * octaves).exp();
-        if score > best.2 {
-            best = (bpm, r, score);
-        }
-    }
-    (best.0, best.1.clamp(0.0, 1.0))
-}
-
 /// Summarise frames (at `frame_rate` frames per second) into features.
 pub fn summarize(frames: &[FrameFeatures], frame_rate: f32) -> Features {
     let n = frames.len();
@@ -122,16 +94,8 @@ pub fn summarize(frames: &[FrameFeatures], frame_rate: f32) -> Features {
     let (tempo_bpm, tempo_confidence) = tempo(&flux, frame_rate);
     let mean = |v: &dyn Fn(&FrameFeatures) -> f32| frames.iter().map(v).sum::<f32>() / n.max(1) as f32;
 
-    let mut chroma = [0.0f32; 12];
-    for ch in frames.iter().filter_map(|f| f.chroma) {
-        for (a, b) in chroma.iter_mut().zip(ch) {
-            *a += b;
-        }
-    }
-    let max = chroma.iter().cloned().fold(0.0f32, f32::max);
-    if max > 0.0 {
-        chroma.iter_mut().for_each(|v| *v /= max);
-    }
+    let method = KeyMethod::SHIPPED;
+    let chroma = method.summed_chroma(frames.iter().filter_map(|f| f.chroma));
     Features {
         seconds,
         loudness_db: to_db(mean_power as f32),
@@ -144,7 +108,7 @@ pub fn summarize(frames: &[FrameFeatures], frame_rate: f32) -> Features {
         tempo_confidence,
         percussiveness: mean(&|f| f.attack),
         chroma,
-        key: estimate_key(&chroma),
+        key: estimate_key_with(&chroma, &method),
     }
 }
 

@@ -1,11 +1,77 @@
-//! Key and mode from a chromagram: Pearson correlation with the 24 rotations of the
-//! Krumhansl-Kessler probe-tone profiles; the MIREX weighted key score for evaluation.
+//! Key and mode from a chromagram: Pearson correlation with the 24 rotations of a pair of
+//! key profiles (Krumhansl-Kessler or Temperley); how the frame chromas are summed first
+//! ([`KeyMethod`]); the MIREX weighted key score for evaluation.
 
 use serde::{Deserialize, Serialize};
 
 /// Krumhansl & Kessler (1982) probe-tone ratings, C major and C minor.
 pub const KK_MAJOR: [f32; 12] = [6.35, 2.23, 3.48, 2.33, 4.38, 4.09, 2.52, 5.19, 2.39, 3.66, 2.29, 2.88];
 pub const KK_MINOR: [f32; 12] = [6.33, 2.68, 3.52, 5.38, 2.60, 3.53, 2.54, 4.75, 3.98, 2.69, 3.34, 3.17];
+
+/// Temperley (1999, "What's key for key?") revised profiles, C major and C minor: the
+/// leading tone is weighted up and the flat seventh down compared with Krumhansl-Kessler,
+/// which separates a key from its dominant (the commonest error here).
+pub const TEMPERLEY_MAJOR: [f32; 12] = [5.0, 2.0, 3.5, 2.0, 4.5, 4.0, 2.0, 4.5, 2.0, 3.5, 1.5, 4.0];
+pub const TEMPERLEY_MINOR: [f32; 12] = [5.0, 2.0, 3.5, 4.5, 2.0, 4.0, 2.0, 4.5, 3.5, 2.0, 1.5, 4.0];
+
+/// A pair of key profiles (C major, C minor), rotated for the other tonics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Profiles {
+    pub major: [f32; 12],
+    pub minor: [f32; 12],
+}
+
+impl Profiles {
+    pub const KRUMHANSL_KESSLER: Profiles = Profiles { major: KK_MAJOR, minor: KK_MINOR };
+    pub const TEMPERLEY: Profiles = Profiles { major: TEMPERLEY_MAJOR, minor: TEMPERLEY_MINOR };
+}
+
+/// How a run of frame chromas becomes one key: compression of each frame's chroma, equal
+/// weight per frame or not, and the profiles. [`KeyMethod::SHIPPED`] is what the features
+/// use; `raybeat mood variants` compares the others on the training pieces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KeyMethod {
+    pub profiles: Profiles,
+    /// Each frame's chroma c becomes ln(1 + 100 c) (magnitudes: full-scale sine = 1), so a
+    /// few loud notes weigh less against the many quieter ones.
+    pub log_compress: bool,
+    /// Each frame's chroma is scaled to a maximum of 1 before summing (loud and quiet
+    /// passages weigh the same).
+    pub frame_normalise: bool,
+}
+
+impl KeyMethod {
+    /// Krumhansl-Kessler on the plain sum of the frame chromas (the method before the
+    /// comparison in docs/mood.md).
+    pub const PLAIN_KK: KeyMethod = KeyMethod { profiles: Profiles::KRUMHANSL_KESSLER, log_compress: false, frame_normalise: false };
+
+    /// What the features use (chosen on the training pieces, see docs/mood.md).
+    pub const SHIPPED: KeyMethod = KeyMethod::PLAIN_KK;
+
+    /// Sum frame chromas into one vector with a maximum of 1 (all zeros for silence).
+    pub fn summed_chroma(&self, frames: impl Iterator<Item = [f32; 12]>) -> [f32; 12] {
+        let mut sum = [0.0f32; 12];
+        for mut c in frames {
+            if self.log_compress {
+                c.iter_mut().for_each(|v| *v = (1.0 + 100.0 * v.max(0.0)).ln());
+            }
+            if self.frame_normalise {
+                let m = c.iter().cloned().fold(0.0f32, f32::max);
+                if m > 1e-9 {
+                    c.iter_mut().for_each(|v| *v /= m);
+                }
+            }
+            for (a, b) in sum.iter_mut().zip(c) {
+                *a += if b.is_finite() { b } else { 0.0 };
+            }
+        }
+        let max = sum.iter().cloned().fold(0.0f32, f32::max);
+        if max > 0.0 {
+            sum.iter_mut().for_each(|v| *v /= max);
+        }
+        sum
+    }
+}
 
 pub const PITCH_NAMES: [&str; 12] = ["C", "C#", "D", "Eb", "E", "F", "F#", "G", "Ab", "A", "Bb", "B"];
 
@@ -96,8 +162,19 @@ fn pearson(x: &[f32; 12], y: &[f32; 12]) -> f32 {
     }
 }
 
-/// Best of the 24 keys for a chroma vector; `None` when the chroma is flat (silence, noise).
+/// Best of the 24 keys by the Krumhansl-Kessler profiles; `None` when the chroma is flat
+/// (silence, noise).
 pub fn estimate_key(chroma: &[f32; 12]) -> Option<KeyEstimate> {
+    estimate_key_by(chroma, &Profiles::KRUMHANSL_KESSLER)
+}
+
+/// Best of the 24 keys by the profiles of `method`.
+pub fn estimate_key_with(chroma: &[f32; 12], method: &KeyMethod) -> Option<KeyEstimate> {
+    estimate_key_by(chroma, &method.profiles)
+}
+
+/// Best of the 24 keys by the given profiles; `None` when the chroma is flat.
+pub fn estimate_key_by(chroma: &[f32; 12], profiles: &Profiles) -> Option<KeyEstimate> {
     let max = chroma.iter().cloned().fold(0.0f32, f32::max);
     let min = chroma.iter().cloned().fold(f32::INFINITY, f32::min);
     if !(max > 1e-9) || (max - min) < 1e-6 * max {
@@ -106,7 +183,7 @@ pub fn estimate_key(chroma: &[f32; 12]) -> Option<KeyEstimate> {
     let mut best: Option<(f32, Key)> = None;
     let (mut best_major, mut best_minor) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
     for tonic in 0..12u8 {
-        for (mode, profile) in [(Mode::Major, &KK_MAJOR), (Mode::Minor, &KK_MINOR)] {
+        for (mode, profile) in [(Mode::Major, &profiles.major), (Mode::Minor, &profiles.minor)] {
             let mut rotated = [0.0f32; 12];
             for (pc, r) in rotated.iter_mut().enumerate() {
                 *r = profile[(pc + 12 - tonic as usize) % 12];

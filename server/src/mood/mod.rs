@@ -4,11 +4,13 @@
 //!
 //! * [`frames`]    streaming per-hop spectral features and chroma
 //! * [`features`]  window / song summaries (loudness, onsets, tempo, key, ...)
-//! * [`key`]       Krumhansl-Kessler key profiles, MIREX key score
+//! * [`key`]       key profiles and chroma summing, MIREX key score
+//! * [`tempo`]     tempo from the onset-strength autocorrelation
 //! * [`affect`]    energy and valence formulas
 //! * [`mlp`], [`baselines`], [`dataset`], [`model`], [`eval`]  classifier, data and scoring
 //! * [`configs`], [`selector`], [`tracker`]  the visual configurations and the live tracker
 //! * [`song`]      offline analysis of a whole song; [`corpus`] the rendered data set
+//! * [`variants`]  tempo and key method comparison on the training renderings only
 
 pub mod affect;
 pub mod baselines;
@@ -23,7 +25,9 @@ pub mod mlp;
 pub mod model;
 pub mod selector;
 pub mod song;
+pub mod tempo;
 pub mod tracker;
+pub mod variants;
 
 pub use song::{analyze_mono, analyze_song, Section, SongMood};
 pub use tracker::MoodTracker;
