@@ -14,9 +14,11 @@ Outputs
   tests/data/generated/mood/*.s16      raw 16-bit stereo 44.1 kHz renderings (gitignored)
   data/mood/renders.csv                one row per rendering: cues, label, key, split
   data/mood/features.csv               written by `raybeat mood features` from renders.csv
+  server/src/mood/model.json           the shipped model, `raybeat mood train` on features.csv
 
 Usage (from the repository root):
   python3 scripts/mood/make_dataset.py [--chorales 120] [--seconds 20] [--no-features]
+  (--no-features: render only; skip the features and the model)
 """
 import argparse
 import csv
@@ -282,8 +284,13 @@ def main():
         w.writeheader()
         w.writerows(rows)
     if not args.no_features:
+        features = os.path.join(OUT_DATA, "features.csv")
         subprocess.run(["cargo", "run", "--quiet", "--", "mood", "features", renders,
-                        "--out", os.path.join(OUT_DATA, "features.csv")], cwd=ROOT, check=True)
+                        "--out", features], cwd=ROOT, check=True)
+        # The shipped model is exactly this training run (a test retrains and compares).
+        subprocess.run(["cargo", "run", "--quiet", "--", "mood", "train", features,
+                        "--out", os.path.join(ROOT, "server", "src", "mood", "model.json")],
+                       cwd=ROOT, check=True)
 
 
 if __name__ == "__main__":

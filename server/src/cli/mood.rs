@@ -108,7 +108,9 @@ fn variants(renders: &Path) -> anyhow::Result<()> {
         }
     })?;
     println!("{}", raybeat::mood::variants::tempo_table(&data));
-    print!("{}", raybeat::mood::variants::key_table(&data));
+    println!("{}", raybeat::mood::variants::key_table(&data));
+    println!("Learned profiles from all training chorale renderings (plain sum), as shipped in key.rs:\n");
+    print!("{}", raybeat::mood::variants::learned_profiles_text(&data));
     Ok(())
 }
 

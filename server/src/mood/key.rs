@@ -14,6 +14,14 @@ pub const KK_MINOR: [f32; 12] = [6.33, 2.68, 3.52, 5.38, 2.60, 3.53, 2.54, 4.75,
 pub const TEMPERLEY_MAJOR: [f32; 12] = [5.0, 2.0, 3.5, 2.0, 4.5, 4.0, 2.0, 4.5, 2.0, 3.5, 1.5, 4.0];
 pub const TEMPERLEY_MINOR: [f32; 12] = [5.0, 2.0, 3.5, 4.5, 2.0, 4.0, 2.0, 4.5, 3.5, 2.0, 1.5, 4.0];
 
+/// Profiles learned from the training chorale renderings (never the held-out pieces): the
+/// mean of each rendering's summed chroma rotated to its score tonic, per mode, scaled to a
+/// maximum of 1. Printed by `raybeat mood variants data/mood/renders.csv`. They carry the
+/// synthesiser's harmonics (the fifth outweighs the tonic) and the data set's minor (made
+/// by lowering the 3rd, 6th and 7th, so the flat seventh outweighs the leading tone).
+pub const LEARNED_MAJOR: [f32; 12] = [0.946, 0.106, 0.770, 0.100, 0.880, 0.610, 0.179, 1.000, 0.095, 0.651, 0.121, 0.712];
+pub const LEARNED_MINOR: [f32; 12] = [0.964, 0.139, 0.725, 0.728, 0.141, 0.593, 0.182, 1.000, 0.488, 0.213, 0.601, 0.193];
+
 /// A pair of key profiles (C major, C minor), rotated for the other tonics.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Profiles {
@@ -24,6 +32,7 @@ pub struct Profiles {
 impl Profiles {
     pub const KRUMHANSL_KESSLER: Profiles = Profiles { major: KK_MAJOR, minor: KK_MINOR };
     pub const TEMPERLEY: Profiles = Profiles { major: TEMPERLEY_MAJOR, minor: TEMPERLEY_MINOR };
+    pub const LEARNED: Profiles = Profiles { major: LEARNED_MAJOR, minor: LEARNED_MINOR };
 }
 
 /// How a run of frame chromas becomes one key: compression of each frame's chroma, equal
@@ -45,8 +54,9 @@ impl KeyMethod {
     /// comparison in docs/mood.md).
     pub const PLAIN_KK: KeyMethod = KeyMethod { profiles: Profiles::KRUMHANSL_KESSLER, log_compress: false, frame_normalise: false };
 
-    /// What the features use (chosen on the training pieces, see docs/mood.md).
-    pub const SHIPPED: KeyMethod = KeyMethod::PLAIN_KK;
+    /// What the features use: the learned profiles on the plain sum, chosen because they
+    /// scored best on the training pieces (cross-validated by piece; docs/mood.md).
+    pub const SHIPPED: KeyMethod = KeyMethod { profiles: Profiles::LEARNED, ..KeyMethod::PLAIN_KK };
 
     /// Sum frame chromas into one vector with a maximum of 1 (all zeros for silence).
     pub fn summed_chroma(&self, frames: impl Iterator<Item = [f32; 12]>) -> [f32; 12] {
@@ -244,6 +254,17 @@ mod tests {
                 let e = estimate_key(&c).unwrap();
                 assert_eq!(e.key, Key { tonic, mode });
                 assert!((e.confidence - 1.0).abs() < 1e-5);
+            }
+        }
+        // The learned profiles must tell all 24 keys apart too (a rotation of the major one
+        // that matched a minor key better would make some keys unreachable).
+        for tonic in 0..12u8 {
+            for (mode, p) in [(Mode::Major, LEARNED_MAJOR), (Mode::Minor, LEARNED_MINOR)] {
+                let mut c = [0.0; 12];
+                for pc in 0..12 {
+                    c[pc] = p[(pc + 12 - tonic as usize) % 12];
+                }
+                assert_eq!(estimate_key_by(&c, &Profiles::LEARNED).unwrap().key, Key { tonic, mode });
             }
         }
         assert!(estimate_key(&[0.0; 12]).is_none());

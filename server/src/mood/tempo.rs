@@ -24,16 +24,20 @@ pub struct TempoMethod {
     pub smooth_s: f32,
     /// Refine the best lag with a parabola through its neighbours.
     pub interpolate: bool,
+    /// Add half the autocorrelation at twice the lag to each lag's score, so a period whose
+    /// double is also periodic (a beat, not a subdivision) is preferred (Ellis 2007's
+    /// two-level tempo period strength).
+    pub double_lag: bool,
 }
 
 impl TempoMethod {
     /// The method before this module: 60-180 BPM, prior 120 BPM / 1 octave, integer lags.
     pub const INTEGER_LAGS: TempoMethod =
-        TempoMethod { min_bpm: 60.0, max_bpm: 180.0, prior_bpm: 120.0, prior_octaves: 1.0, smooth_s: 0.0, interpolate: false };
+        TempoMethod { min_bpm: 60.0, max_bpm: 180.0, prior_bpm: 120.0, prior_octaves: 1.0, smooth_s: 0.0, interpolate: false, double_lag: false };
 
     /// What the features use (chosen on the training pieces, see docs/mood.md).
     pub const SHIPPED: TempoMethod =
-        TempoMethod { min_bpm: 60.0, max_bpm: 180.0, prior_bpm: 120.0, prior_octaves: 1.0, smooth_s: 0.02, interpolate: true };
+        TempoMethod { min_bpm: 60.0, max_bpm: 180.0, prior_bpm: 120.0, prior_octaves: 1.0, smooth_s: 0.02, interpolate: true, double_lag: false };
 }
 
 /// Gaussian smoothing with standard deviation `sigma` frames (kernel cut at 3 sigma).
@@ -78,7 +82,8 @@ pub fn tempo_with(flux: &[f32], frame_rate: f32, m: &TempoMethod) -> (f32, f32) 
     let r0: f32 = x.iter().map(|v| v * v).sum();
     let lag_min = (60.0 * frame_rate / m.max_bpm).floor().max(1.0) as usize;
     let lag_max = (60.0 * frame_rate / m.min_bpm).ceil() as usize;
-    if !(r0 > 1e-9) || n < lag_max * 2 + 2 {
+    let longest = if m.double_lag { 2 * lag_max + 1 } else { lag_max + 1 };
+    if !(r0 > 1e-9) || n < longest * 2 {
         return fallback;
     }
     let r = |lag: usize| (0..n - lag).map(|i| x[i] * x[i + lag]).sum::<f32>() / r0;
@@ -89,7 +94,8 @@ pub fn tempo_with(flux: &[f32], frame_rate: f32, m: &TempoMethod) -> (f32, f32) 
     let mut best = (lag_min, f32::NEG_INFINITY, f32::NEG_INFINITY);
     for lag in lag_min..=lag_max {
         let v = r(lag);
-        let score = v * weight(60.0 * frame_rate / lag as f32);
+        let strength = if m.double_lag { v + 0.5 * r(2 * lag) } else { v };
+        let score = strength * weight(60.0 * frame_rate / lag as f32);
         if score > best.2 {
             best = (lag, v, score);
         }

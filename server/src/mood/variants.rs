@@ -67,6 +67,8 @@ pub fn tempo_variants() -> Vec<(&'static str, TempoMethod)> {
         ("smooth 20 ms + parabola, 40-200, prior 120 / 1 oct", TempoMethod { min_bpm: 40.0, max_bpm: 200.0, ..s }),
         ("smooth 20 ms + parabola, 40-200, prior 120 / 1.5 oct", TempoMethod { min_bpm: 40.0, max_bpm: 200.0, prior_octaves: 1.5, ..s }),
         ("smooth 20 ms + parabola, 40-200, prior 100 / 1 oct", TempoMethod { min_bpm: 40.0, max_bpm: 200.0, prior_bpm: 100.0, ..s }),
+        ("smooth 20 ms + parabola + double lag, 60-180, prior 120 / 1 oct", TempoMethod { double_lag: true, ..s }),
+        ("smooth 20 ms + parabola + double lag, 40-200, prior 120 / 1 oct", TempoMethod { min_bpm: 40.0, max_bpm: 200.0, double_lag: true, ..s }),
     ]
 }
 
@@ -193,6 +195,18 @@ pub fn key_table(data: &[Rendering]) -> String {
         s.push_str(&tally.row(name));
     }
     s
+}
+
+/// The learned profiles from ALL training chorale renderings (plain sum), scaled to a
+/// maximum of 1 and printed as the Rust constants `key.rs` ships.
+pub fn learned_profiles_text(data: &[Rendering]) -> String {
+    let sums = data.iter().filter(|r| r.key_ref.is_some()).map(|r| (r, KeyMethod::PLAIN_KK.summed_chroma(r.chromas.iter().copied())));
+    let p = learn_profiles(sums);
+    let fmt = |v: [f32; 12]| {
+        let m = v.iter().cloned().fold(0.0f32, f32::max).max(1e-9);
+        v.iter().map(|x| format!("{:.3}", x / m)).collect::<Vec<_>>().join(", ")
+    };
+    format!("pub const LEARNED_MAJOR: [f32; 12] = [{}];\npub const LEARNED_MINOR: [f32; 12] = [{}];\n", fmt(p.major), fmt(p.minor))
 }
 
 #[cfg(test)]
