@@ -15,8 +15,8 @@ fn scorer_matches_mir_eval_on_recorded_cases() {
         let (r, e) = (f(&c["reference"]), f(&c["estimate"]));
         let want = |k: &str| c[k].as_f64().unwrap();
         let cont = continuity(&r, &e);
-        let got = [onset_f(&r, &e).f_measure, beat_f(&r, &e), cont.cml_c, cont.cml_t];
-        let exp = [want("onset_f"), want("beat_f"), want("cml_c"), want("cml_t")];
+        let got = [onset_f(&r, &e).f_measure, beat_f(&r, &e), cont.cml_c, cont.cml_t, cont.aml_c, cont.aml_t];
+        let exp = [want("onset_f"), want("beat_f"), want("cml_c"), want("cml_t"), want("aml_c"), want("aml_t")];
         for (k, (g, w)) in got.iter().zip(exp.iter()).enumerate() {
             assert!((g - w).abs() < 1e-9, "case {i} metric {k}: raybeat {g} mir_eval {w}");
         }

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes tests/data/mir_eval_cases.json: synthetic reference/estimate pairs (fixed seed)
-with mir_eval 0.8.2's onset F, beat F and continuity (CMLc, CMLt). tests/audio_scorer.rs
+with mir_eval 0.8.2's onset F, beat F and continuity (CMLc, CMLt, AMLc, AMLt). tests/audio_scorer.rs
 checks raybeat's scorer against these numbers.
 
     python3 scripts/analysis/check_scorer.py
@@ -27,12 +27,12 @@ for i in range(12):
         est = ref * 1.02 + rng.normal(0, 0.01, len(ref))
     est = est[(est >= 0)]
     ref_t, est_t = mir_eval.beat.trim_beats(ref), mir_eval.beat.trim_beats(est)
-    cmlc, cmlt, _, _ = mir_eval.beat.continuity(ref_t, est_t)
+    cmlc, cmlt, amlc, amlt = mir_eval.beat.continuity(ref_t, est_t)
     cases.append({
         "reference": ref.tolist(), "estimate": est.tolist(),
         "onset_f": mir_eval.onset.f_measure(ref, est, window=0.05)[0],
         "beat_f": mir_eval.beat.f_measure(ref_t, est_t),
-        "cml_c": cmlc, "cml_t": cmlt,
+        "cml_c": cmlc, "cml_t": cmlt, "aml_c": amlc, "aml_t": amlt,
     })
 out = pathlib.Path(__file__).resolve().parents[2] / "tests/data/mir_eval_cases.json"
 out.write_text(json.dumps({"mir_eval": mir_eval.__version__, "cases": cases}, indent=0))

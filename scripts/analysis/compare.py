@@ -29,8 +29,8 @@ def times(text):
 def beat_scores(ref, est):
     r, e = mir_eval.beat.trim_beats(np.asarray(ref)), mir_eval.beat.trim_beats(np.asarray(est))
     f = mir_eval.beat.f_measure(r, e)
-    cmlc, cmlt, _, _ = mir_eval.beat.continuity(r, e)
-    return f, cmlt
+    cmlc, cmlt, amlc, amlt = mir_eval.beat.continuity(r, e)
+    return f, cmlt, amlt
 
 
 def onset_f(ref, est):
@@ -56,8 +56,10 @@ def main():
     subprocess.run(["bash", str(ROOT / "scripts/analysis/render_songs.sh")], check=True)
 
     cases = []
+    # render_songs.sh cuts each song to its first 90 s; the cut MIDI is the ground truth
     for mid in sorted(MIDI.glob("*.mid")):
-        cases.append((mid.stem, GEN / "planetblupi" / (mid.stem + ".wav"), mid))
+        cut = GEN / "planetblupi" / mid.name
+        cases.append((mid.stem, cut.with_suffix(".wav"), cut))
     cases.append(("amen x20", GEN / "amen_x20.wav", None))
 
     rows, scorer_diffs = [], []
@@ -77,7 +79,7 @@ def main():
             true_bpm = 60 / beat
         est = {"raybeat": (np.array(rb["onsets"]), np.array(rb["beats"]), rb["tempo_bpm"])}
         a_on, _ = run(["aubio", "onset", "-i", str(wav)])
-        a_bt, _ = run(["aubio", "tempo", "-i", str(wav)])
+        a_bt, _ = run(["aubio", "beat", "-i", str(wav)])
         a_beats = times(a_bt)
         a_bpm = 60 / np.median(np.diff(a_beats)) if len(a_beats) > 1 else 0.0
         est["aubio"] = (times(a_on), a_beats, a_bpm)
@@ -85,8 +87,8 @@ def main():
             est["librosa"] = librosa_estimates(wav)
         row = {"name": name, "true_bpm": true_bpm}
         for tool, (on, bt, bpm) in est.items():
-            f, cmlt = beat_scores(ref_beats, bt)
-            row[tool] = {"bpm": bpm, "beat_f": f, "cmlt": cmlt,
+            f, cmlt, amlt = beat_scores(ref_beats, bt)
+            row[tool] = {"bpm": bpm, "beat_f": f, "cmlt": cmlt, "amlt": amlt,
                          "onset_f": None if ref_onsets is None else onset_f(ref_onsets, on)}
         if mid:
             sc = rb["scores"]
@@ -100,17 +102,20 @@ def main():
     fmt = lambda v: "-" if v is None else f"{v:.3f}"
     lines = ["| song | true BPM | " + " | ".join(f"{t} BPM" for t in tools) + " | "
              + " | ".join(f"beat F {t}" for t in tools) + " | " + " | ".join(f"CMLt {t}" for t in tools)
+             + " | " + " | ".join(f"AMLt {t}" for t in tools)
              + " | " + " | ".join(f"onset F {t}" for t in tools) + " |",
-             "|" + "---|" * (2 + 4 * len(tools))]
+             "|" + "---|" * (2 + 5 * len(tools))]
     for r in rows:
         lines.append(f"| {r['name']} | {r['true_bpm']:.1f} | " + " | ".join(f"{r[t]['bpm']:.1f}" for t in tools) + " | "
                      + " | ".join(fmt(r[t]["beat_f"]) for t in tools) + " | "
                      + " | ".join(fmt(r[t]["cmlt"]) for t in tools) + " | "
+                     + " | ".join(fmt(r[t]["amlt"]) for t in tools) + " | "
                      + " | ".join(fmt(r[t]["onset_f"]) for t in tools) + " |")
     mean = lambda t, k: np.mean([r[t][k] for r in rows if r[t][k] is not None])
     lines.append("| **mean** | | " + " | ".join("" for _ in tools) + " | "
                  + " | ".join(f"**{mean(t, 'beat_f'):.3f}**" for t in tools) + " | "
                  + " | ".join(f"**{mean(t, 'cmlt'):.3f}**" for t in tools) + " | "
+                 + " | ".join(f"**{mean(t, 'amlt'):.3f}**" for t in tools) + " | "
                  + " | ".join(f"**{mean(t, 'onset_f'):.3f}**" for t in tools) + " |")
     lines.append("")
     lines.append(f"raybeat's Rust scorer vs mir_eval on raybeat's own estimates (10 songs): "

@@ -16,16 +16,24 @@ use serde::{Deserialize, Serialize};
 const ANCHOR_EVERY_HOPS: u32 = 4;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct BeatConfig {
     /// How many past beats vote on the phase.
     pub profile_beats: usize,
     /// Weight of each older beat relative to the next newer one.
     pub decay: f32,
+    /// Phase inertia, 0..1: a candidate anchor that is half a period away from the grid the
+    /// tracker follows has its score multiplied by `1 - continuity` (Gaussian in between,
+    /// width `continuity_width` periods). The grid then moves with small corrections but only
+    /// jumps to another phase (the off-beat, say) when that phase is clearly stronger, which
+    /// keeps a syncopated passage from flipping the beat back and forth. 0 = no inertia.
+    pub continuity: f32,
+    pub continuity_width: f32,
 }
 
 impl Default for BeatConfig {
     fn default() -> Self {
-        BeatConfig { profile_beats: 8, decay: 0.8 }
+        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1 }
     }
 }
 
@@ -136,10 +144,24 @@ impl BeatTracker {
         }
         // Circular [1 2 1] smoothing: the candidates wrap around one period.
         self.smoothed.clear();
+        // Where the followed grid puts the latest beat, as a candidate index (fractional).
+        let grid_q = self.last_beat.map(|lb| {
+            let t_newest = self.time_of(newest);
+            let back = (t_newest - lb).rem_euclid(p * self.hop_s) / self.hop_s;
+            back
+        });
+        let (c, w) = (self.cfg.continuity as f64, self.cfg.continuity_width as f64);
         for q in 0..cands {
             let a = self.scores[(q + cands - 1) % cands];
-            let c = self.scores[(q + 1) % cands];
-            self.smoothed.push(a + 2.0 * self.scores[q] + c);
+            let b = self.scores[(q + 1) % cands];
+            let mut s = a + 2.0 * self.scores[q] + b;
+            if let (Some(g), true) = (grid_q, c > 0.0) {
+                // circular distance in periods between this candidate and the grid
+                let d = ((q as f64 - g) / p).rem_euclid(1.0);
+                let d = d.min(1.0 - d);
+                s *= 1.0 - c * (1.0 - (-0.5 * (d / w).powi(2)).exp());
+            }
+            self.smoothed.push(s);
         }
         let (mut best_q, mut best) = (0usize, f64::MIN);
         let mut mean = 0.0;

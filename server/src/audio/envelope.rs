@@ -38,6 +38,7 @@ impl Envelope {
 
 /// Settings of the transient detector (defaults are the source project's values).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct TransientConfig {
     /// Fast follower (attack, release) in seconds.
     pub fast: (f32, f32),

@@ -8,8 +8,12 @@ use midly::{MetaMessage, MidiMessage, Smf, Timing, TrackEventKind};
 /// Beats, onsets and tempi read from a MIDI file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MidiTruth {
-    /// Every quarter note from tick 0 up to the last note onset, in seconds.
+    /// Every quarter note up to the last note onset, in seconds, on the grid the notes sit on
+    /// (see [`grid_offset_ticks`]).
     pub beats: Vec<f64>,
+    /// Ticks by which the notes' sixteenth grid is shifted from the file's grid (negative:
+    /// the notes come early).
+    pub grid_offset_ticks: i64,
     /// Note-on times (velocity > 0, all channels including drums), merged within `merge_s`.
     pub onsets: Vec<f64>,
     /// (time s, BPM) at every tempo change (the first at 0 s; 120 BPM when the file has none).
@@ -65,7 +69,10 @@ pub fn midi_truth(bytes: &[u8], merge_s: f64) -> Result<MidiTruth> {
     notes.sort_unstable();
     let map = TempoMap { tpq, changes };
     let last = notes.last().copied().unwrap_or(0);
-    let beats: Vec<f64> = (0..=last / tpq as u64).map(|k| map.seconds(k * tpq as u64)).collect();
+    let offset = grid_offset_ticks(&notes, tpq as u64);
+    let q = tpq as i64;
+    let first = if offset < 0 { 1 } else { 0 };
+    let beats: Vec<f64> = (first..=(last as i64 - offset).max(0) / q).map(|k| map.seconds((offset + k * q) as u64)).collect();
     let mut onsets: Vec<f64> = Vec::new();
     for &n in &notes {
         let t = map.seconds(n);
@@ -83,5 +90,38 @@ pub fn midi_truth(bytes: &[u8], merge_s: f64) -> Result<MidiTruth> {
             tempi.push((t, bpm));
         }
     }
-    Ok(MidiTruth { beats, onsets, tempi })
+    Ok(MidiTruth { beats, onsets, tempi, grid_offset_ticks: offset })
+}
+
+/// Where the notes' sixteenth-note grid sits, in ticks after the file's grid (0 when the
+/// notes are on the file's own grid).
+///
+/// Some files delay every note by a constant: six of the ten planetblupi songs put their
+/// notes 20 ticks (about a tenth of a beat, 45-65 ms) after each grid position, so quarter
+/// notes counted from tick 0 would sit that far ahead of every beat one hears. The offset is
+/// the shift, less than a sixteenth, that puts the most note onsets within a 48th of a
+/// quarter of a sixteenth-grid position. Being smaller than a sixteenth it never changes
+/// which metrical position counts as the beat: it only removes a constant delay.
+pub fn grid_offset_ticks(notes: &[u64], tpq: u64) -> i64 {
+    let six = (tpq / 4).max(1);
+    let tol = (tpq / 48) as i64;
+    let mut hist = vec![0u64; six as usize];
+    for &n in notes {
+        hist[(n % six) as usize] += 1;
+    }
+    let score = |o: i64| -> u64 { (-tol..=tol).map(|d| hist[(o + d).rem_euclid(six as i64) as usize]).sum() };
+    // ties go to the smaller shift (0 first)
+    let mut best = (0i64, score(0));
+    for o in 1..six as i64 {
+        let s = score(o);
+        if s > best.1 {
+            best = (o, s);
+        }
+    }
+    // more than half a sixteenth late is read as early
+    if best.0 > six as i64 / 2 {
+        best.0 - six as i64
+    } else {
+        best.0
+    }
 }

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 /// Onset-detector settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct OnsetConfig {
     /// Gain inside the log compression `ln(1 + gain * |X|)`.
     pub log_gain: f32,

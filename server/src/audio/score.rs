@@ -75,15 +75,46 @@ pub fn beat_f(reference: &[f64], estimate: &[f64]) -> f64 {
 /// Continuity scores on the annotated metrical level: (CMLc, CMLt).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Continuity {
+    /// Correct metrical level: longest continuous run / all correct, over the beats.
     pub cml_c: f64,
     pub cml_t: f64,
+    /// Allowed metrical levels: the best of the reference, its off-beat, double and both
+    /// half-tempo versions (a tracker on the "and" or at twice the tempo still scores).
+    pub aml_c: f64,
+    pub aml_t: f64,
 }
 
-/// `mir_eval.beat.continuity` (first variation only: CMLc and CMLt) after trimming at 5 s.
+/// `mir_eval.beat.continuity` (CMLc, CMLt, AMLc, AMLt) after trimming at 5 s.
 pub fn continuity(reference: &[f64], estimate: &[f64]) -> Continuity {
     let r = trim_beats(reference, 5.0);
     let e = trim_beats(estimate, 5.0);
-    continuity_untrimmed(&r, &e, 0.175, 0.175)
+    let base = continuity_untrimmed(&r, &e, 0.175, 0.175);
+    let (mut aml_c, mut aml_t) = (base.cml_c, base.cml_t);
+    for v in reference_variations(&r) {
+        let c = continuity_untrimmed(&v, &e, 0.175, 0.175);
+        aml_c = aml_c.max(c.cml_c);
+        aml_t = aml_t.max(c.cml_t);
+    }
+    Continuity { aml_c, aml_t, ..base }
+}
+
+/// mir_eval's metrical variations of a reference: off-beat, double tempo, half tempo on the
+/// odd and on the even beats (the original is scored separately).
+fn reference_variations(r: &[f64]) -> Vec<Vec<f64>> {
+    if r.len() < 2 {
+        return Vec::new();
+    }
+    // double: the reference with the midpoint of every interval inserted
+    let mut double = Vec::with_capacity(2 * r.len());
+    for w in r.windows(2) {
+        double.push(w[0]);
+        double.push(0.5 * (w[0] + w[1]));
+    }
+    double.push(r[r.len() - 1]);
+    let off_beat: Vec<f64> = double.iter().skip(1).step_by(2).copied().collect();
+    let half_odd: Vec<f64> = r.iter().step_by(2).copied().collect();
+    let half_even: Vec<f64> = r.iter().skip(1).step_by(2).copied().collect();
+    vec![off_beat, double, half_odd, half_even]
 }
 
 /// The continuity algorithm on already-trimmed, sorted lists.
@@ -132,7 +163,7 @@ pub fn continuity_untrimmed(r: &[f64], e: &[f64], phase_tol: f64, period_tol: f6
         }
     }
     let total = success.iter().filter(|s| **s).count();
-    Continuity { cml_c: longest as f64 / n as f64, cml_t: total as f64 / n as f64 }
+    Continuity { cml_c: longest as f64 / n as f64, cml_t: total as f64 / n as f64, ..Default::default() }
 }
 
 #[cfg(test)]

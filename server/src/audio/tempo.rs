@@ -19,6 +19,7 @@
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct TempoConfig {
     pub min_bpm: f32,
     pub max_bpm: f32,

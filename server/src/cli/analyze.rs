@@ -33,6 +33,17 @@ pub struct AnalyzeArgs {
     /// from MIDI); adds "truth" and "scores" to --json and a score line to the summary
     #[arg(long, value_name = "SONG.mid")]
     pub truth_midi: Option<PathBuf>,
+    /// Analyzer settings as JSON (any subset of the fields of `AnalyzerConfig`, see
+    /// docs/analysis.md; missing fields keep their defaults). --fps and --lock-bpm win.
+    #[arg(long, value_name = "CONFIG.json")]
+    pub config: Option<PathBuf>,
+}
+
+/// Reads `--config`: a missing file or a bad field is bad input naming the file.
+pub fn read_config(path: &std::path::Path) -> raybeat::Result<AnalyzerConfig> {
+    let what = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| raybeat::Error::bad_input(what.clone(), e.to_string()))?;
+    serde_json::from_str(&text).map_err(|e| raybeat::Error::bad_input(what, format!("not an analyzer config: {e}")))
 }
 
 pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
@@ -40,7 +51,11 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
         Some(p) => (decode_file(p)?, p.display().to_string()),
         None => (demo_song().audio.clone(), "demo song".into()),
     };
-    let cfg = AnalyzerConfig { fps: args.fps, lock_bpm: args.lock_bpm, ..AnalyzerConfig::default() };
+    let base = match &args.config {
+        Some(p) => read_config(p)?,
+        None => AnalyzerConfig::default(),
+    };
+    let cfg = AnalyzerConfig { fps: args.fps, lock_bpm: args.lock_bpm.or(base.lock_bpm), ..base };
     cfg.validate()?;
     // The bar only draws on a terminal: piped or captured stderr stays clean.
     let bar = if std::io::stderr().is_terminal() && audio.duration_s() > 20.0 {
@@ -78,6 +93,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
             "beat_f": score::beat_f(&t.beats, &song.beats),
             "cml_c": c.cml_c,
             "cml_t": c.cml_t,
+            "aml_t": c.aml_t,
             "onset_f": o.f_measure,
             "onset_precision": o.precision,
             "onset_recall": o.recall,
