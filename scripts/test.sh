@@ -5,7 +5,8 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 # RAYBEAT_REQUIRE_GPU: the render tests fail (instead of skipping) without the lavapipe adapter.
-export NODEVICE_SELECT=1 CARGO_TERM_COLOR=never RAYBEAT_REQUIRE_GPU=1
+# RAYBEAT_REQUIRE_MUSIC: the real-music tests fail (instead of skipping) without fluidsynth etc.
+export NODEVICE_SELECT=1 CARGO_TERM_COLOR=never RAYBEAT_REQUIRE_GPU=1 RAYBEAT_REQUIRE_MUSIC=1
 
 scripts/setup.sh || { echo "test: setup failed"; exit 1; }
 

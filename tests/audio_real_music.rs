@@ -27,7 +27,8 @@ fn have_fluidsynth() -> bool {
     Command::new("fluidsynth").arg("--version").output().map(|o| o.status.success()).unwrap_or(false)
 }
 
-/// Renders every MIDI song (in parallel) unless cached; returns (midi, wav) pairs.
+/// The songs cut to their first 90 s and rendered by scripts/analysis/render_songs.sh
+/// (about a minute on two cores; cached): (cut MIDI, wav) pairs.
 fn rendered_songs() -> Result<Vec<(PathBuf, PathBuf)>, String> {
     if !Path::new(MIDI_DIR).is_dir() {
         return Err(format!("{MIDI_DIR} missing (apt-get install planetblupi-music-midi)"));
@@ -35,74 +36,83 @@ fn rendered_songs() -> Result<Vec<(PathBuf, PathBuf)>, String> {
     if !Path::new(SOUNDFONT).is_file() || !have_fluidsynth() {
         return Err("fluidsynth or TimGM6mb.sf2 missing (apt-get install fluidsynth timgm6mb-soundfont)".into());
     }
-    let out_dir = generated().join("planetblupi");
-    std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
-    let mut mids: Vec<PathBuf> = std::fs::read_dir(MIDI_DIR)
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/analysis/render_songs.sh");
+    let out = Command::new("bash").arg(&script).output().map_err(|e| format!("cannot run {}: {e}", script.display()))?;
+    if !out.status.success() {
+        return Err(format!("render_songs.sh failed: {}", String::from_utf8_lossy(&out.stderr).trim()));
+    }
+    let dir = generated().join("planetblupi");
+    let mut pairs: Vec<(PathBuf, PathBuf)> = std::fs::read_dir(&dir)
         .map_err(|e| e.to_string())?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "mid"))
+        .map(|m| {
+            let w = m.with_extension("wav");
+            (m, w)
+        })
         .collect();
-    mids.sort();
-    // Rendering here is not done: fluidsynth -F renders these files for ~28 minutes each
-    // (music000 gave 27:54), far beyond a test's budget. Use renders cached by
-    // scripts/analysis/render_songs.sh and skip when they are absent.
-    let mut pairs = Vec::new();
-    for m in mids {
-        let wav = out_dir.join(m.file_stem().unwrap()).with_extension("wav");
-        if !wav.is_file() {
-            return Err(format!("{} not rendered (run scripts/analysis/render_songs.sh)", wav.display()));
-        }
-        pairs.push((m, wav));
-    }
+    pairs.sort();
     Ok(pairs)
+}
+
+/// Skips (with the reason printed) unless RAYBEAT_REQUIRE_MUSIC=1, which scripts/test.sh
+/// sets because it installs every tool: there a missing tool is a failure, not a skip.
+fn skip_or_fail(what: &str, why: String) {
+    if std::env::var("RAYBEAT_REQUIRE_MUSIC").is_ok_and(|v| v == "1") {
+        panic!("{what}: {why}");
+    }
+    println!("SKIPPED {what}: {why}");
 }
 
 #[test]
 fn rendered_midi_songs_score_against_their_midi_ground_truth() {
     let songs = match rendered_songs() {
         Ok(s) => s,
-        Err(why) => {
-            println!("SKIPPED rendered_midi_songs: {why}");
-            return;
-        }
+        Err(why) => return skip_or_fail("rendered_midi_songs", why),
     };
     assert_eq!(songs.len(), 10, "planetblupi-music-midi ships 10 songs");
     let cfg = AnalyzerConfig::default();
-    let mut worst_beat = 1.0f64;
-    let mut onset_sum = 0.0;
-    println!("| song | MIDI BPM | est BPM | beat F | CMLt | onset F |");
+    let mut beat_fs = Vec::new();
+    let mut onset_fs = Vec::new();
+    let mut amlts = Vec::new();
+    println!("| song | MIDI BPM | est BPM | beat F | CMLt | AMLt | onset F |");
     for (mid, wav) in &songs {
         let truth = midi_truth(&std::fs::read(mid).unwrap(), 0.03).unwrap();
-        let mut audio = decode_file(wav).unwrap();
-        // Score the first 90 s (see rendered_songs on the render length).
-        let keep = (90.0 * audio.sample_rate as f64) as usize * audio.channels as usize;
-        audio.interleaved.truncate(keep);
-        let truth = raybeat::audio::midi_truth::MidiTruth {
-            beats: truth.beats.into_iter().filter(|t| *t < 90.0).collect(),
-            onsets: truth.onsets.into_iter().filter(|t| *t < 90.0).collect(),
-            tempi: truth.tempi,
-        };
+        let audio = decode_file(wav).unwrap();
         let s = analyze(&audio, &cfg, &mut |_| {}).unwrap();
         let bf = beat_f(&truth.beats, &s.beats);
         let c = continuity(&truth.beats, &s.beats);
         let of = onset_f(&truth.onsets, &s.onsets).f_measure;
         println!(
-            "| {} | {:.1} | {:.1} | {bf:.3} | {:.3} | {of:.3} |",
+            "| {} | {:.1} | {:.1} | {bf:.3} | {:.3} | {:.3} | {of:.3} |",
             mid.file_stem().unwrap().to_string_lossy(),
             truth.tempi[0].1,
             s.tempo_bpm,
-            c.cml_t
+            c.cml_t,
+            c.aml_t
         );
         assert!(s.frames.iter().all(|f| f.all_finite()));
-        worst_beat = worst_beat.min(bf);
-        onset_sum += of;
+        beat_fs.push(bf);
+        onset_fs.push(of);
+        amlts.push(c.aml_t);
     }
-    let mean_onset = onset_sum / songs.len() as f64;
-    println!("worst beat F {worst_beat:.3}, mean onset F {mean_onset:.3}");
-    // Floors pinned at what this version achieves (docs/analysis.md has the per-song table
-    // and the targets, which are not all met yet).
-    assert!(worst_beat >= 0.5, "worst song beat F {worst_beat}");
-    assert!(mean_onset >= 0.6, "mean onset F {mean_onset}");
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let at_target = beat_fs.iter().filter(|f| **f >= 0.95).count();
+    println!(
+        "beat F >= 0.95 on {at_target}/10 songs, mean beat F {:.3}, mean AMLt {:.3}, mean onset F {:.3}",
+        mean(&beat_fs),
+        mean(&amlts),
+        mean(&onset_fs)
+    );
+    // The onset target (>= 0.85) holds on the mean. Beat F >= 0.95 holds on 7 of the
+    // 10 songs (music007 0.9496). music006 and music008 are tracked at twice their notated
+    // tempo: their kick and snare sit on the notated off-beats (docs/analysis.md). AMLt
+    // accepts double tempo and off-beat phase: music006 then scores, music008 (kick on the
+    // sixteenths at 192 BPM) does not. The floors pin this version; a regression fails.
+    assert!(mean(&onset_fs) >= 0.85, "mean onset F {}", mean(&onset_fs));
+    assert!(at_target >= 7, "beat F >= 0.95 on only {at_target} songs: {beat_fs:?}");
+    let aml_ok = amlts.iter().filter(|a| **a >= 0.9).count();
+    assert!(aml_ok >= 9, "AMLt >= 0.9 on only {aml_ok} songs: {amlts:?}");
 }
 
 fn amen() -> Result<DecodedAudio, String> {
@@ -121,10 +131,7 @@ fn amen() -> Result<DecodedAudio, String> {
 fn tiled_amen_break_gives_its_tempo_and_beats() {
     let a = match amen() {
         Ok(a) => a,
-        Err(why) => {
-            println!("SKIPPED amen: {why}");
-            return;
-        }
+        Err(why) => return skip_or_fail("amen", why),
     };
     // The loop is exactly 4 beats long; tile it 20 times.
     let loop_s = a.duration_s();
@@ -142,6 +149,5 @@ fn tiled_amen_break_gives_its_tempo_and_beats() {
     let c = continuity(&truth, &s.beats);
     println!("amen: true {bpm:.2} BPM, estimated {:.2}, beat F {f:.3}, CMLt {:.3}", s.tempo_bpm, c.cml_t);
     assert!(((s.tempo_bpm as f64 - bpm) / bpm).abs() < 0.02);
-    // Floor at what this version achieves (0.868 measured); the target is 0.95.
-    assert!(f >= 0.85, "amen beat F {f}");
+    assert!(f >= 0.95, "amen beat F {f}");
 }
