@@ -39,6 +39,14 @@ def onset_f(ref, est):
     return mir_eval.onset.f_measure(np.asarray(ref), np.asarray(est), window=0.05)[0]
 
 
+def timing_errors(ref, est, window):
+    """Signed errors (est - ref, s) of the one-to-one matches mir_eval would make."""
+    if ref is None or len(ref) == 0 or len(est) == 0:
+        return []
+    pairs = mir_eval.util.match_events(np.asarray(ref), np.asarray(est), window)
+    return [est[j] - ref[i] for i, j in pairs]
+
+
 def librosa_estimates(path):
     import librosa
     y, sr = librosa.load(str(path), sr=22050, mono=True)
@@ -63,6 +71,7 @@ def main():
     cases.append(("amen x20", GEN / "amen_x20.wav", None))
 
     rows, scorer_diffs = [], []
+    errs = {}  # (tool, "onset"|"beat") -> signed timing errors over all songs
     for name, wav, mid in cases:
         cmd = [args.raybeat, "analyze", str(wav), "--json"]
         if mid:
@@ -87,6 +96,8 @@ def main():
             est["librosa"] = librosa_estimates(wav)
         row = {"name": name, "true_bpm": true_bpm}
         for tool, (on, bt, bpm) in est.items():
+            errs.setdefault((tool, "onset"), []).extend(timing_errors(ref_onsets, np.asarray(on), 0.05))
+            errs.setdefault((tool, "beat"), []).extend(timing_errors(ref_beats, np.asarray(bt), 0.07))
             f, cmlt, amlt = beat_scores(ref_beats, bt)
             row[tool] = {"bpm": bpm, "beat_f": f, "cmlt": cmlt, "amlt": amlt,
                          "onset_f": None if ref_onsets is None else onset_f(ref_onsets, on)}
@@ -120,6 +131,17 @@ def main():
     lines.append("")
     lines.append(f"raybeat's Rust scorer vs mir_eval on raybeat's own estimates (10 songs): "
                  f"largest difference {max(scorer_diffs):.2e}.")
+    lines.append("")
+    lines.append("Timing of the matched events over all songs (reported minus true time, ms; "
+                 "onsets matched within 50 ms, beats within 70 ms):")
+    lines.append("")
+    lines.append("| tool | onset median | onset median abs | onset 95th pct abs | beat median | beat median abs | beat 95th pct abs |")
+    lines.append("|---|---:|---:|---:|---:|---:|---:|")
+    for t in tools:
+        o, b = np.array(errs[(t, "onset")]) * 1e3, np.array(errs[(t, "beat")]) * 1e3
+        q = lambda a, f: f"{f(a):+.1f}" if len(a) else "-"
+        lines.append(f"| {t} | {q(o, np.median)} | {q(np.abs(o), np.median)} | {q(np.abs(o), lambda a: np.percentile(a, 95))} "
+                     f"| {q(b, np.median)} | {q(np.abs(b), np.median)} | {q(np.abs(b), lambda a: np.percentile(a, 95))} |")
     table = "\n".join(lines)
     print(table)
     if args.write:

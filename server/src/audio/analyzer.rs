@@ -118,6 +118,8 @@ pub struct Analyzer {
     cfg: AnalyzerConfig,
     sample_rate: u32,
     channels: u16,
+    /// 1 / channels: the per-sample mix multiplies (a divide per sample showed in the profile).
+    inv_channels: f32,
     ring: Vec<f32>,
     total: u64,
     carry: Vec<f32>,
@@ -168,6 +170,7 @@ impl Analyzer {
         let mut a = Analyzer {
             sample_rate,
             channels,
+            inv_channels: 1.0 / channels.max(1) as f32,
             ring: vec![0.0; ring_len],
             total: 0,
             carry: Vec::with_capacity(channels as usize),
@@ -306,7 +309,7 @@ impl Analyzer {
                 }
                 sum += x;
             }
-            (l, r, sum / f.len() as f32)
+            (l, r, sum * self.inv_channels)
         };
         let mask = self.ring.len() - 1;
         self.ring[(self.total as usize) & mask] = mono;

@@ -78,21 +78,6 @@ impl BeatTracker {
         (j + 1.0) * self.hop_s - self.offset_s
     }
 
-    /// OSS at a fractional index (0 outside the stored history).
-    fn oss_at(&self, j: f64) -> f32 {
-        let oldest = self.n.saturating_sub(self.oss.len() as u64);
-        if j < oldest as f64 || self.n == 0 {
-            return 0.0;
-        }
-        let i = j.floor() as u64;
-        let m = self.oss.len() - 1;
-        if i + 1 >= self.n {
-            return if i + 1 == self.n { self.oss[(i as usize) & m] } else { 0.0 };
-        }
-        let f = (j - i as f64) as f32;
-        self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
-    }
-
     /// Feeds one OSS value; `now` is the playback time at the end of this hop, `bpm` the tempo
     /// to follow (None: no tempo yet, no beats). Returns the time of a beat emitted now.
     pub fn step(&mut self, oss: f32, now: f64, bpm: Option<f32>) -> Option<f64> {
@@ -132,15 +117,32 @@ impl BeatTracker {
         let newest = (self.n - 1) as f64;
         let cands = (p.ceil() as usize).max(3);
         self.scores.clear();
-        for q in 0..cands {
-            let j = newest - q as f64;
-            let mut s = 0.0f64;
-            let mut w = 1.0f64;
-            for k in 0..self.cfg.profile_beats {
-                s += w * self.oss_at(j - k as f64 * p) as f64;
-                w *= self.cfg.decay as f64;
+        // scores[q] = sum_k decay^k oss(newest - q - k p). For a given k every candidate reads
+        // at the same fractional offset, so the interpolation weights are computed once per k
+        // and the inner loop walks the ring (this loop was 11% of the analysis profile).
+        self.scores.resize(cands, 0.0);
+        self.scores.iter_mut().for_each(|s| *s = 0.0);
+        let oldest = self.n.saturating_sub(self.oss.len() as u64) as i64;
+        let m = self.oss.len() - 1;
+        let mut w = 1.0f64;
+        for k in 0..self.cfg.profile_beats {
+            let base = newest - k as f64 * p;
+            let i0 = base.floor();
+            let f = (base - i0) as f32;
+            let i0 = i0 as i64;
+            for (q, s) in self.scores.iter_mut().enumerate() {
+                let i = i0 - q as i64;
+                // same values as oss_at: zero outside the history, no neighbour past the newest
+                let v = if i < oldest || i < 0 {
+                    0.0
+                } else if i + 1 >= self.n as i64 {
+                    if i + 1 == self.n as i64 { self.oss[(i as usize) & m] } else { 0.0 }
+                } else {
+                    self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
+                };
+                *s += w * v as f64;
             }
-            self.scores.push(s);
+            w *= self.cfg.decay as f64;
         }
         // Circular [1 2 1] smoothing: the candidates wrap around one period.
         self.smoothed.clear();

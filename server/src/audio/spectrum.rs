@@ -86,7 +86,9 @@ impl Spectrum {
             return &self.mags;
         }
         for (m, c) in self.mags.iter_mut().zip(self.output.iter()) {
-            *m = c.norm() * self.norm;
+            // sqrt of the squared norm: Complex::norm goes through libm's hypot, which was 12%
+            // of the analysis profile; FFT outputs are far from where hypot's overflow care matters.
+            *m = c.norm_sqr().sqrt() * self.norm;
         }
         &self.mags
     }
