@@ -139,9 +139,10 @@ def main():
     lines.append("|---|---:|---:|---:|---:|---:|---:|")
     for t in tools:
         o, b = np.array(errs[(t, "onset")]) * 1e3, np.array(errs[(t, "beat")]) * 1e3
-        q = lambda a, f: f"{f(a):+.1f}" if len(a) else "-"
-        lines.append(f"| {t} | {q(o, np.median)} | {q(np.abs(o), np.median)} | {q(np.abs(o), lambda a: np.percentile(a, 95))} "
-                     f"| {q(b, np.median)} | {q(np.abs(b), np.median)} | {q(np.abs(b), lambda a: np.percentile(a, 95))} |")
+        signed = lambda a: f"{np.median(a):+.1f}" if len(a) else "-"
+        med = lambda a: f"{np.median(np.abs(a)):.1f}" if len(a) else "-"
+        p95 = lambda a: f"{np.percentile(np.abs(a), 95):.1f}" if len(a) else "-"
+        lines.append(f"| {t} | {signed(o)} | {med(o)} | {p95(o)} | {signed(b)} | {med(b)} | {p95(b)} |")
     table = "\n".join(lines)
     print(table)
     if args.write:
