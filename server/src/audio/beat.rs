@@ -16,16 +16,24 @@ use serde::{Deserialize, Serialize};
 const ANCHOR_EVERY_HOPS: u32 = 4;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct BeatConfig {
     /// How many past beats vote on the phase.
     pub profile_beats: usize,
     /// Weight of each older beat relative to the next newer one.
     pub decay: f32,
+    /// Phase inertia, 0..1: a candidate anchor that is half a period away from the grid the
+    /// tracker follows has its score multiplied by `1 - continuity` (Gaussian in between,
+    /// width `continuity_width` periods). The grid then moves with small corrections but only
+    /// jumps to another phase (the off-beat, say) when that phase is clearly stronger, which
+    /// keeps a syncopated passage from flipping the beat back and forth. 0 = no inertia.
+    pub continuity: f32,
+    pub continuity_width: f32,
 }
 
 impl Default for BeatConfig {
     fn default() -> Self {
-        BeatConfig { profile_beats: 8, decay: 0.8 }
+        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1 }
     }
 }
 
@@ -70,21 +78,6 @@ impl BeatTracker {
         (j + 1.0) * self.hop_s - self.offset_s
     }
 
-    /// OSS at a fractional index (0 outside the stored history).
-    fn oss_at(&self, j: f64) -> f32 {
-        let oldest = self.n.saturating_sub(self.oss.len() as u64);
-        if j < oldest as f64 || self.n == 0 {
-            return 0.0;
-        }
-        let i = j.floor() as u64;
-        let m = self.oss.len() - 1;
-        if i + 1 >= self.n {
-            return if i + 1 == self.n { self.oss[(i as usize) & m] } else { 0.0 };
-        }
-        let f = (j - i as f64) as f32;
-        self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
-    }
-
     /// Feeds one OSS value; `now` is the playback time at the end of this hop, `bpm` the tempo
     /// to follow (None: no tempo yet, no beats). Returns the time of a beat emitted now.
     pub fn step(&mut self, oss: f32, now: f64, bpm: Option<f32>) -> Option<f64> {
@@ -124,22 +117,53 @@ impl BeatTracker {
         let newest = (self.n - 1) as f64;
         let cands = (p.ceil() as usize).max(3);
         self.scores.clear();
-        for q in 0..cands {
-            let j = newest - q as f64;
-            let mut s = 0.0f64;
-            let mut w = 1.0f64;
-            for k in 0..self.cfg.profile_beats {
-                s += w * self.oss_at(j - k as f64 * p) as f64;
-                w *= self.cfg.decay as f64;
+        // scores[q] = sum_k decay^k oss(newest - q - k p). For a given k every candidate reads
+        // at the same fractional offset, so the interpolation weights are computed once per k
+        // and the inner loop walks the ring (this loop was 11% of the analysis profile).
+        self.scores.resize(cands, 0.0);
+        self.scores.iter_mut().for_each(|s| *s = 0.0);
+        let oldest = self.n.saturating_sub(self.oss.len() as u64) as i64;
+        let m = self.oss.len() - 1;
+        let mut w = 1.0f64;
+        for k in 0..self.cfg.profile_beats {
+            let base = newest - k as f64 * p;
+            let i0 = base.floor();
+            let f = (base - i0) as f32;
+            let i0 = i0 as i64;
+            for (q, s) in self.scores.iter_mut().enumerate() {
+                let i = i0 - q as i64;
+                // same values as oss_at: zero outside the history, no neighbour past the newest
+                let v = if i < oldest || i < 0 {
+                    0.0
+                } else if i + 1 >= self.n as i64 {
+                    if i + 1 == self.n as i64 { self.oss[(i as usize) & m] } else { 0.0 }
+                } else {
+                    self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
+                };
+                *s += w * v as f64;
             }
-            self.scores.push(s);
+            w *= self.cfg.decay as f64;
         }
         // Circular [1 2 1] smoothing: the candidates wrap around one period.
         self.smoothed.clear();
+        // Where the followed grid puts the latest beat, as a candidate index (fractional).
+        let grid_q = self.last_beat.map(|lb| {
+            let t_newest = self.time_of(newest);
+            let back = (t_newest - lb).rem_euclid(p * self.hop_s) / self.hop_s;
+            back
+        });
+        let (c, w) = (self.cfg.continuity as f64, self.cfg.continuity_width as f64);
         for q in 0..cands {
             let a = self.scores[(q + cands - 1) % cands];
-            let c = self.scores[(q + 1) % cands];
-            self.smoothed.push(a + 2.0 * self.scores[q] + c);
+            let b = self.scores[(q + 1) % cands];
+            let mut s = a + 2.0 * self.scores[q] + b;
+            if let (Some(g), true) = (grid_q, c > 0.0) {
+                // circular distance in periods between this candidate and the grid
+                let d = ((q as f64 - g) / p).rem_euclid(1.0);
+                let d = d.min(1.0 - d);
+                s *= 1.0 - c * (1.0 - (-0.5 * (d / w).powi(2)).exp());
+            }
+            self.smoothed.push(s);
         }
         let (mut best_q, mut best) = (0usize, f64::MIN);
         let mut mean = 0.0;
