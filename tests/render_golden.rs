@@ -9,56 +9,59 @@ use raybeat::render::{compare, RenderOptions};
 use support::{check_golden, frame, renderer, H, W};
 
 /// Cone on against off, two criteria:
-/// * geometry (what cone marching must guarantee): a cone that skipped surfaces makes rays
-///   hit further than without it. Rays started elsewhere also take different samples, which
-///   decides grazing hits either way, so "further by more than 1%" may exceed "nearer by
-///   more than 1%" by at most 0.5% of the pixels; at most 0.5% may flip between hit and miss;
-/// * image: mean absolute difference at most 12/255 (a regression bound: the largest measured
-///   when this was written was 9.7, menger at t=7.6; the geometric criterion above is the one
-///   that detects a non-conservative cone). Pixel-exact equality is not reachable:
-///   starting a ray elsewhere moves its hit point by a fraction of a footprint, and fine
-///   fractal detail, discontinuous material ids and reflections turn that into different
-///   pixel colours. The benchmark reports the 640x360 pixel statistics against the issue's
-///   0.1% target (docs/render.md).
-const CONE_MAX_EXCESS_FURTHER: f64 = 0.005;
-const CONE_MAX_FLIP: f64 = 0.005;
-const CONE_MAX_MEAN: f64 = 12.0;
+/// * conservative start (what the prepass must guarantee): no pixel's cone-off hit lies
+///   before the start distance its tile got from the prepass (hit distances are stored as
+///   f16, hence the relative slack of 2e-3);
+/// * same image (the issue's bound): at most 0.1% of the pixels differ by more than 2/255
+///   in any channel.
+const CONE_MAX_FRAC_OVER: f64 = 0.001;
+const CONE_OVER: u8 = 2;
 
 const TIMES: [f64; 2] = [1.25, 7.6];
 
 fn golden_and_cone(scene: &str) {
     let Some(mut r) = renderer() else { return };
+    let mut failures = Vec::new();
     for t in TIMES {
         let f = frame(scene, t);
-        let on = r.render(scene, &f, W, H, &RenderOptions { read_hdr: true, ..Default::default() }).unwrap();
+        let on = r.render(scene, &f, W, H, &RenderOptions { read_hdr: true, read_cone: true, ..Default::default() }).unwrap();
         check_golden(&format!("{scene}-t{t}"), W, H, &on.rgba);
         let off = r.render(scene, &f, W, H, &RenderOptions { cone: false, read_hdr: true, ..Default::default() }).unwrap();
-        let (a, b) = (on.hdr.as_ref().unwrap(), off.hdr.as_ref().unwrap());
-        let n = a.len() as f64;
-        let flips = a.iter().zip(b).filter(|(x, y)| (x[3] < 0.0) != (y[3] < 0.0)).count() as f64 / n;
-        let further = a.iter().zip(b).filter(|(x, y)| x[3] >= 0.0 && y[3] >= 0.0 && x[3] > y[3] * 1.01 + 1e-3).count() as f64 / n;
-        let nearer = a.iter().zip(b).filter(|(x, y)| x[3] >= 0.0 && y[3] >= 0.0 && x[3] < y[3] * 0.99 - 1e-3).count() as f64 / n;
-        let d = compare::diff(&on.rgba, &off.rgba, 2);
+        let hits_off = off.hdr.as_ref().unwrap();
+        let starts = on.cone.as_ref().unwrap();
+        let k = RenderOptions::default().cone_tile as usize;
+        let tiles_x = (W as usize).div_ceil(k);
+        let before_start = hits_off
+            .iter()
+            .enumerate()
+            .filter(|(i, px)| {
+                let start = starts[(i / W as usize / k) * tiles_x + (i % W as usize) / k];
+                px[3] >= 0.0 && start > px[3] * 1.002 + 1e-3
+            })
+            .count();
+        let d = compare::diff(&on.rgba, &off.rgba, CONE_OVER);
         eprintln!(
-            "{scene} t={t}: cone further {:.3}%, nearer {:.3}%, hit/miss flips {:.3}%, image mean {:.3}, {:.2}% px > 2/255",
-            100.0 * further,
-            100.0 * nearer,
-            100.0 * flips,
+            "{scene} t={t}: cone on/off {:.3}% px > 2/255 ({} px), mean abs {:.3}, max {}; hits before the cone start {before_start}; primary evals/px off {:.1}, on {:.1} + cone {:.2}",
+            100.0 * d.frac_over,
+            (d.frac_over * (W * H) as f64).round(),
             d.mean_abs,
-            100.0 * d.frac_over
+            d.max,
+            off.stats.primary_per_pixel(),
+            on.stats.primary_per_pixel(),
+            on.stats.cone_per_pixel()
         );
-        assert!(
-            further <= nearer + CONE_MAX_EXCESS_FURTHER,
-            "{scene} t={t}: {:.3}% of pixels hit further with the cone, {:.3}% nearer",
-            100.0 * further,
-            100.0 * nearer
-        );
-        assert!(flips <= CONE_MAX_FLIP, "{scene} t={t}: {:.3}% hit/miss flips", 100.0 * flips);
-        assert!(d.mean_abs <= CONE_MAX_MEAN, "{scene} t={t}: cone on/off image mean abs {:.3}", d.mean_abs);
+        // Failures are collected so that both times are checked (and blessed) before failing.
+        if before_start != 0 {
+            failures.push(format!("t={t}: the cone started {before_start} pixels beyond their surface"));
+        }
+        if d.frac_over > CONE_MAX_FRAC_OVER {
+            failures.push(format!("t={t}: cone on/off: {:.3}% of pixels differ by more than 2/255 (bound 0.1%)", 100.0 * d.frac_over));
+        }
         assert!(on.stats.cone > 0 && off.stats.cone == 0, "{scene}: cone pass counted only when on");
         assert!(on.stats.primary > 0 && on.stats.normal > 0, "{scene}: passes counted");
         assert!(on.stats.primary < off.stats.primary, "{scene}: the cone saves primary evaluations");
     }
+    assert!(failures.is_empty(), "{scene}: {}", failures.join("; "));
 }
 
 macro_rules! scene_tests {

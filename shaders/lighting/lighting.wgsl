@@ -102,7 +102,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     let max_steps = u32(globals.march.x);
     let max_dist = globals.march.z;
     g_category = STAT_PRIMARY;
-    let h = march_ray(ray.origin, ray.dir, t_start, max_steps, max_dist);
+    let h = march_ray(ray.origin, ray.dir, t_start, max_steps, max_dist, 0.0, dot(globals.glow.rgb, vec3<f32>(1.0)) > 0.0);
     if (!h.hit) {
         // Glow from near misses: strongest where the ray passed within a few pixels, zero
         // beyond glow.w footprints (compact support, so the cone prepass can cover it).
@@ -115,6 +115,8 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     let fp = footprint(h.t);
     g_category = STAT_NORMAL;
     var n = calc_normal(p, 0.5 * fp);
+    // The marcher stops on the threshold surface, h.d from the surface: step onto it.
+    p = p - n * h.d;
     var m = scene_material(p, n, fp);
     var col = apply_fog(shade_point(p, n, ray.dir, m, true), h.t);
 
@@ -132,13 +134,14 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
         g_category = STAT_REFLECTION;
         rd = reflect(rd, n);
         let start = p + n * (2.0 * globals.march.y * fp + 1e-3);
-        let rh = march_ray(start, rd, 0.0, max_steps / 2u, max_dist);
+        let rh = march_ray(start, rd, 0.0, max_steps / 2u, max_dist, travelled, false);
         var rc: vec3<f32>;
         if (rh.hit) {
             p = start + rd * rh.t;
             travelled = travelled + rh.t;
             let rfp = footprint(travelled);
             n = calc_normal(p, 0.5 * rfp);
+            p = p - n * rh.d;
             let rm = scene_material(p, n, rfp);
             rc = apply_fog(shade_point(p, n, rd, rm, false), travelled);
             acc = mix(acc, rc, throughput * weight);

@@ -1,71 +1,229 @@
 // Sphere tracing with a hit threshold that grows with the pixel footprint, a far plane, a
 // step cap, and step relaxation (steps scaled by 1/L for scenes whose field has Lipschitz
 // constant L > 1, see the catalog's "lipschitz").
+//
+// A ray hits where it first comes within the threshold eps * footprint(t) of a surface. The
+// marcher traces that threshold surface, g(t) = d(t) - eps * footprint(t), rather than d = 0:
+// every step is bounded by g, so no step jumps over a place where the ray enters the
+// threshold (plain sphere tracing only checks the threshold at its samples, and which
+// samples a ray takes depends on where it started). Once g is below HIT_TOL_PX footprints,
+// regula falsi on g finds the crossing itself. The hit is thus the first crossing up to a
+// tolerance far below the threshold, whichever conservative start the ray had (measured:
+// docs/render.md, "Why cone on and off differed").
+//
+// Steps are over-relaxed (Keinert et al.'s check: an over-relaxed step stands only if the
+// free balls of its two ends overlap, so the segment stays verified), and a near miss's
+// closest approach, which sets its glow, is found by parabolic steps instead of being left
+// to wherever the samples fell.
 
-// Extra evaluations after a hit to converge onto the surface.
+// Marching stops when g falls below this many pixel footprints (then refinement starts).
+const HIT_TOL_PX: f32 = 0.1;
+// Evaluations after that to converge onto the crossing of g.
 const REFINE_STEPS: u32 = 4u;
+// Over-relaxed steps (omega * g), checked: if the free balls of two samples do not overlap
+// the step is undone and the ray goes on with plain steps.
+const OVER_RELAX: f32 = 1.6;
+// Parabolic steps onto a near miss's closest approach (glow), see below.
+const GLOW_REFINE_STEPS: u32 = 3u;
 
 struct Hit {
     t: f32,          // distance along the ray of the hit (or where marching stopped)
     hit: bool,
+    d: f32,          // the field at the hit (about eps footprints: the lighting projects
+                     // the hit point onto the surface along the normal)
     min_ratio: f32,  // smallest d / footprint(t) seen (near misses -> glow)
 }
 
-fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dist: f32) -> Hit {
+// The threshold-surface field along a ray.
+fn threshold_gap(d: f32, t: f32, eps_px: f32) -> f32 {
+    return d - eps_px * footprint(t);
+}
+
+// `path0` is the length of the path before `ro` (0 for a primary ray; for a reflection the
+// distance the primary ray travelled), so the threshold follows the pixel's footprint.
+// `glow`: measure the closest approach (min_ratio) precisely, for the near-miss glow.
+fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dist: f32, path0: f32, glow: bool) -> Hit {
     let eps_px = globals.march.y;
-    let step_scale = globals.march.w;
+    // g has Lipschitz constant L + eps * pixel angle along the ray, so a step of
+    // g / (L + eps * pixel angle) never crosses g = 0.
+    let step_scale = globals.march.w / (1.0 + eps_px * globals.cam_up.w * globals.march.w);
     var h: Hit;
     h.t = t_start;
     h.hit = false;
+    h.d = 0.0;
     h.min_ratio = 1e9;
     var t = t_start;
     var t_prev = t_start;
-    var d_prev = 1e9;
+    var g_prev = 1e9;
+    var step_prev = 0.0;
+    var omega = OVER_RELAX;
+    // The last two samples of d / footprint (for the closest-approach refinement).
+    var ta = -1.0;
+    var ra = 1e9;
+    var tb = -1.0;
+    var rb = 1e9;
+    let glow_reach = globals.glow.w;
     var i = 0u;
     loop {
         if (i >= max_steps || t > max_dist) {
             break;
         }
-        let fp = footprint(t);
+        let fp = footprint(path0 + t);
         g_detail = fp;
         let d = map(ro + rd * t);
+        i = i + 1u;
         h.min_ratio = min(h.min_ratio, d / fp);
-        if (d < eps_px * fp) {
-            // Refine towards d = 0 by secant steps on d(t) through the last two samples
-            // (exact for a plane at any angle): where the threshold let the ray stop
-            // anywhere within a footprint, this lands it on the surface, so the hit point
-            // (and its shading) does not depend on where marching started.
-            var ta = t_prev;
-            var da = d_prev;
-            var tb = t;
-            var db = d;
-            for (var k = 0u; k < REFINE_STEPS; k = k + 1u) {
-                let denom = db - da;
-                var tn = tb + db;
-                if (abs(denom) > 1e-9 && da > db) {
-                    tn = tb - db * (tb - ta) / denom;
-                }
-                tn = clamp(tn, tb - eps_px * fp, tb + 2.0 * abs(db) + eps_px * fp);
-                ta = tb;
-                da = db;
-                tb = tn;
-                db = map(ro + rd * tb);
-            }
+        let g = d - eps_px * fp;
+        if (omega > 1.0 && step_prev > (g_prev + max(g, 0.0)) * step_scale) {
+            // The over-relaxed step left a gap not covered by the two free balls: undo it.
+            omega = 1.0;
+            step_prev = g_prev * step_scale;
+            t = t_prev + step_prev;
+            continue;
+        }
+        if (g < 0.0 && !(t_prev < t)) {
+            // Started inside the threshold (a camera at a surface): a hit where it stands.
             h.hit = true;
-            h.t = max(tb, t_start);
+            h.t = t;
+            h.d = max(d, 0.0);
             return h;
         }
+        let r = d / fp;
+        if (glow && tb > ta && ta >= 0.0 && rb < ra && rb <= r && rb < glow_reach) {
+            // The previous sample is a local minimum of d / footprint within glow reach:
+            // the glow of a near miss depends on the closest approach, which the samples
+            // only bracket (and where they fall depends on the ray's start). Parabolic
+            // steps through the bracket converge onto it.
+            var a = ta;
+            var fa = ra;
+            var b = tb;
+            var fb = rb;
+            var c = t;
+            var fc = r;
+            for (var k = 0u; k < GLOW_REFINE_STEPS; k = k + 1u) {
+                let p = (b - a) * (fb - fc);
+                let q = (b - c) * (fb - fa);
+                let den = p - q;
+                var x = 0.5 * (a + c);
+                if (abs(den) > 1e-12) {
+                    x = b - 0.5 * ((b - a) * p - (b - c) * q) / den;
+                }
+                x = clamp(x, a + 0.01 * (c - a), c - 0.01 * (c - a));
+                let fpx = footprint(path0 + x);
+                g_detail = fpx;
+                let fx = map(ro + rd * x) / fpx;
+                i = i + 1u;
+                h.min_ratio = min(h.min_ratio, fx);
+                if (x < b) {
+                    if (fx < fb) { c = b; fc = fb; b = x; fb = fx; } else { a = x; fa = fx; }
+                } else {
+                    if (fx < fb) { a = b; fa = fb; b = x; fb = fx; } else { c = x; fc = fx; }
+                }
+            }
+            g_detail = fp;
+        }
+        ta = tb;
+        ra = rb;
+        tb = t;
+        rb = r;
+        if (g < HIT_TOL_PX * fp && g_prev > g) {
+            // Close to the threshold and approaching it. A hit needs a sample with g < 0
+            // (the ray entered the threshold); a secant probe aimed just past the crossing
+            // finds one for a surface, while a ray that grazes an edge without entering
+            // gets g >= 0 and marches on. [lo, ...) is known free of crossings.
+            var lo = t;
+            var g_lo = g;
+            var tp = t_prev;
+            var gp = g_prev;
+            var hi = -1.0;
+            var g_hi = 0.0;
+            if (g < 0.0) {
+                // Only where the field breaks its declared bound: bracket with the sample before.
+                hi = t;
+                g_hi = g;
+                lo = t_prev;
+                g_lo = g_prev;
+            }
+            var side = 0;
+            var probes = 0u;
+            loop {
+                if (probes >= REFINE_STEPS || i >= max_steps) {
+                    break;
+                }
+                let safe = lo + max(g_lo, 0.0) * step_scale;
+                var tn: f32;
+                if (hi >= 0.0) {
+                    tn = clamp(lo + g_lo * (hi - lo) / (g_lo - g_hi), lo, hi);
+                } else {
+                    if (!(gp > g_lo)) {
+                        break;   // moving away: a graze, no crossing here
+                    }
+                    // Secant root of g - target (target = -HIT_TOL_PX/2 footprints).
+                    let aim = -0.5 * HIT_TOL_PX * footprint(path0 + lo);
+                    tn = lo + (g_lo - aim) * (lo - tp) / (gp - g_lo);
+                    // No further than where the probe's own free ball can still join the
+                    // known-free segment (plus a little to reach past a crossing), so a
+                    // probe on a ray that skims a surface is not wasted.
+                    tn = clamp(tn, safe, lo + 1.9 * g_lo * step_scale + 2.0 * HIT_TOL_PX * footprint(path0 + lo));
+                }
+                g_detail = footprint(path0 + tn);
+                let dn = map(ro + rd * tn);
+                i = i + 1u;
+                probes = probes + 1u;
+                let gn = threshold_gap(dn, path0 + tn, eps_px);
+                h.min_ratio = min(h.min_ratio, dn / footprint(path0 + tn));
+                if (gn < 0.0) {
+                    hi = tn;
+                    g_hi = gn;
+                    if (side == -1) {
+                        g_lo = 0.5 * g_lo;
+                    }
+                    side = -1;
+                } else if (tn - gn * step_scale <= safe) {
+                    // The probe's free ball joins the free segment: [lo, tn] is free.
+                    tp = lo;
+                    gp = g_lo;
+                    lo = tn;
+                    g_lo = gn;
+                    if (side == 1) {
+                        g_hi = 0.5 * g_hi;
+                    }
+                    side = 1;
+                } else {
+                    break;   // probe beyond the known-free segment: nothing learnt
+                }
+            }
+            if (hi >= 0.0) {
+                h.hit = true;
+                h.t = clamp(lo + g_lo * (hi - lo) / (g_lo - g_hi), lo, hi);
+                // On the threshold surface d = eps * footprint: the lighting moves the hit
+                // point that far along the normal onto the surface.
+                h.d = eps_px * footprint(path0 + h.t);
+                return h;
+            }
+            t_prev = lo;
+            g_prev = g_lo;
+            step_prev = max(g_lo, 0.0) * step_scale;
+            t = lo + step_prev;
+            if (t - lo < 1e-3 * HIT_TOL_PX * footprint(path0 + lo)) {
+                t = lo + 1e-3 * HIT_TOL_PX * footprint(path0 + lo);
+            }
+            continue;
+        }
         t_prev = t;
-        d_prev = d;
-        t = t + d * step_scale;
-        i = i + 1u;
+        g_prev = g;
+        step_prev = omega * g * step_scale;
+        t = t + step_prev;
     }
     h.t = min(t, max_dist);
     if (i >= max_steps && t <= max_dist) {
-        // Out of steps (grazing rays): count it; call it a hit only when it is close.
-        g_counts[STAT_EXHAUSTED] += 1u;
+        // Out of steps (grazing rays): count primary rays; call it a hit only when close.
+        if (path0 == 0.0) {
+            g_counts[STAT_EXHAUSTED] += 1u;
+        }
         let d = map(ro + rd * t);
-        h.hit = d < 4.0 * eps_px * footprint(t);
+        h.hit = d < 4.0 * eps_px * footprint(path0 + t);
+        h.d = max(d, 0.0);
     }
     return h;
 }

@@ -39,7 +39,12 @@ fn bubbles(p: vec3<f32>) -> f32 {
     let own = sdSphere(vec3<f32>(q.x, p.y, q.z) - c, BUBBLE_R * (0.6 + 0.6 * fract(h * 3.1)));
     let to_wall = 0.5 * BUBBLE_CELL - max(abs(q.x), abs(q.z));
     let gap = 0.5 * BUBBLE_CELL - 1.0 - 1.2 * BUBBLE_R;
-    return min(own, max(to_wall, 0.0) + gap);
+    // Every bubble lies in the slab y in [-1 - r_max, 7 + r_max]: the distance to the slab
+    // bounds the distance to any bubble, so rays above it (the sky) are not held to the
+    // cell bound's short steps (they used to run out of steps there).
+    let r_max = 1.2 * BUBBLE_R;
+    let slab = max(-1.0 - r_max - p.y, p.y - 7.0 - r_max);
+    return max(min(own, max(to_wall, 0.0) + gap), slab);
 }
 
 fn scene_sdf(p: vec3<f32>) -> f32 {

@@ -29,6 +29,12 @@ pub struct BenchRenderArgs {
     pub sweep: Option<String>,
     #[arg(long, default_value = "docs/render-error-vs-time.svg")]
     pub chart: PathBuf,
+    /// Cone tile size K in pixels.
+    #[arg(long, default_value_t = RenderOptions::default().cone_tile)]
+    pub tile: u32,
+    /// Instead of timing: attribute the cone on/off differences per scene (see bench_render_diagnose).
+    #[arg(long)]
+    pub diagnose: bool,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -68,12 +74,20 @@ pub fn run(a: BenchRenderArgs) -> anyhow::Result<()> {
     }
     let (device, queue, info) = gpu::headless_device_info()?;
     let mut r = Renderer::new(device, queue);
+    let base = RenderOptions { cone_tile: a.tile, ..Default::default() };
+    if a.diagnose {
+        println!("adapter: {} ({:?}, {:?}); synthetic frame at t = {} s", info.name, info.device_type, info.backend, a.time);
+        for name in &names {
+            super::bench_render_diagnose::diagnose(&mut r, name, &resolved(name, a.time), w, h, &base)?;
+        }
+        return Ok(());
+    }
     println!("adapter: {} ({:?}, {:?}); {w}x{h}; synthetic frame at t = {} s; {} runs per mode, median", info.name, info.device_type, info.backend, a.time, a.runs);
     println!();
     println!("| scene | open | ms cone off | ms cone on | speed-up | primary evals/px off | primary+cone evals/px on | cone evals/px | fewer primary evals | px > 2/255 | mean abs diff | max diff |");
     println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
-    let on = RenderOptions { cone: true, ..Default::default() };
-    let off = RenderOptions { cone: false, ..Default::default() };
+    let on = RenderOptions { cone: true, ..base.clone() };
+    let off = RenderOptions { cone: false, ..base.clone() };
     for name in &names {
         let f = resolved(name, a.time);
         // Warm-up (pipeline compilation, first-touch allocations) outside the timing.

@@ -6,6 +6,7 @@ mod analyze;
 mod bench;
 mod bench_analysis;
 mod bench_render;
+mod bench_render_diagnose;
 mod bench_server;
 mod fpga;
 mod mood;

@@ -25,6 +25,8 @@ pub struct RenderOptions {
     pub bloom: bool,
     /// Also read back the HDR buffer (rgba16float as f32; alpha = primary hit distance, -1 miss).
     pub read_hdr: bool,
+    /// Also read back the cone prepass's start distance per tile (row-major; empty when off).
+    pub read_cone: bool,
 }
 
 impl Default for RenderOptions {
@@ -44,6 +46,7 @@ impl Default for RenderOptions {
             ao: true,
             bloom: true,
             read_hdr: false,
+            read_cone: false,
         }
     }
 }

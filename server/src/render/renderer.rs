@@ -28,6 +28,9 @@ pub struct RenderOutput {
     pub rgba: Vec<u8>,
     /// HDR buffer as f32 RGBA when `RenderOptions::read_hdr` (alpha = primary hit distance, -1 miss).
     pub hdr: Option<Vec<[f32; 4]>>,
+    /// Cone start distance per tile (row-major, ceil(W/K) per row) when
+    /// `RenderOptions::read_cone` and the cone is on.
+    pub cone: Option<Vec<f32>>,
     pub stats: EvalStats,
     /// Wall-clock milliseconds from submit to the GPU finishing (readback copies included).
     pub gpu_ms: f64,
@@ -56,7 +59,8 @@ struct Targets {
     height: u32,
     tiles: (u32, u32),
     /// Kept alive with the bind groups that use it.
-    _cone: wgpu::Buffer,
+    cone: wgpu::Buffer,
+    cone_read: wgpu::Buffer,
     hdr: Level,
     down: Vec<Level>,
     up: Vec<Level>,
@@ -336,7 +340,7 @@ impl Renderer {
         let cone = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("cone distances"),
             size: (tiles.0 as u64 * tiles.1 as u64 * 4).max(16),
-            usage: wgpu::BufferUsages::STORAGE,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
         let ldr_row = align_row(width * 4);
@@ -351,6 +355,7 @@ impl Renderer {
         };
         let ldr_read = readback("ldr readback", ldr_row as u64 * height as u64);
         let hdr_read = readback("hdr readback", hdr_row as u64 * height as u64);
+        let cone_read = readback("cone readback", cone.size());
         let g = || self.globals.as_entire_binding();
         let cone_bg = self.bind_group("cone", &[(0, g()), (1, cone.as_entire_binding()), (2, self.stats.as_entire_binding())]);
         let march_bg =
@@ -368,7 +373,8 @@ impl Renderer {
             width,
             height,
             tiles,
-            _cone: cone,
+            cone,
+            cone_read,
             hdr,
             down,
             up,
@@ -456,6 +462,10 @@ impl Renderer {
         if opts.read_hdr {
             copy(&mut enc, &t.hdr.texture, &t.hdr_read, t.hdr_row);
         }
+        let read_cone = opts.read_cone && opts.cone;
+        if read_cone {
+            enc.copy_buffer_to_buffer(&t.cone, 0, &t.cone_read, 0, t.cone.size());
+        }
         enc.copy_buffer_to_buffer(&self.stats, 0, &self.stats_read, 0, STATS_BYTES);
         let start = Instant::now();
         self.queue.submit([enc.finish()]);
@@ -479,13 +489,20 @@ impl Renderer {
         } else {
             None
         };
+        let cone = if read_cone {
+            let bytes = self.read_buffer(&t.cone_read)?;
+            let n = (t.tiles.0 * t.tiles.1) as usize;
+            Some(bytes.chunks(4).take(n).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
+        } else {
+            None
+        };
         let stat_bytes = self.read_buffer(&self.stats_read)?;
         let mut counters = [0u32; 8];
         for (i, c) in stat_bytes.chunks(4).take(8).enumerate() {
             counters[i] = u32::from_le_bytes([c[0], c[1], c[2], c[3]]);
         }
         self.take_uncaptured()?;
-        Ok(RenderOutput { width, height, rgba, hdr, stats: EvalStats::from_counters(&counters, width as u64 * height as u64), gpu_ms })
+        Ok(RenderOutput { width, height, rgba, hdr, cone, stats: EvalStats::from_counters(&counters, width as u64 * height as u64), gpu_ms })
     }
 
     /// Map a readback buffer, wait for the GPU, copy its bytes out and unmap.

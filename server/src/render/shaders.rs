@@ -94,6 +94,13 @@ pub fn file(path: &str) -> Result<&'static str> {
         .ok_or_else(|| Error::Internal(format!("shader file {path:?} is not embedded (add it to render::shaders::FILES)")))
 }
 
+/// Shader development: with `RAYBEAT_SHADER_DIR=<dir>` set, pass modules are composed from
+/// the WGSL files under `<dir>` (read at pipeline build) instead of the embedded copies, so a
+/// shader edit needs no rebuild. The manifest stays the embedded one.
+fn shader_dir_override() -> Option<std::path::PathBuf> {
+    std::env::var_os("RAYBEAT_SHADER_DIR").filter(|v| !v.is_empty()).map(std::path::PathBuf::from)
+}
+
 /// The WGSL of `pass` for `scene` (required for per-scene passes): the manifest's files in
 /// order, the scene slot replaced by the scene's file, each preceded by a marker comment.
 pub fn compose(pass: &PassDef, scene: Option<&SceneDef>) -> Result<String> {
@@ -111,7 +118,13 @@ pub fn compose(pass: &PassDef, scene: Option<&SceneDef>) -> Result<String> {
         out.push_str("// ---- shaders/");
         out.push_str(path);
         out.push_str(" ----\n");
-        out.push_str(file(path)?);
+        match shader_dir_override() {
+            Some(dir) => {
+                let full = dir.join(path);
+                out.push_str(&std::fs::read_to_string(&full).map_err(|e| Error::io(&full, e))?);
+            }
+            None => out.push_str(file(path)?),
+        }
         out.push('\n');
     }
     Ok(out)
