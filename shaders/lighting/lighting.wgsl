@@ -102,7 +102,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     let max_steps = u32(globals.march.x);
     let max_dist = globals.march.z;
     g_category = STAT_PRIMARY;
-    let h = march_ray(ray.origin, ray.dir, t_start, max_steps, max_dist, 0.0, dot(globals.glow.rgb, vec3<f32>(1.0)) > 0.0);
+    let h = march_ray(ray.origin, ray.dir, t_start, max_steps, max_dist, 0.0);
     if (!h.hit) {
         // Glow from near misses: strongest where the ray passed within a few pixels, zero
         // beyond glow.w footprints (compact support, so the cone prepass can cover it).
@@ -134,7 +134,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
         g_category = STAT_REFLECTION;
         rd = reflect(rd, n);
         let start = p + n * (2.0 * globals.march.y * fp + 1e-3);
-        let rh = march_ray(start, rd, 0.0, max_steps / 2u, max_dist, travelled, false);
+        let rh = march_ray(start, rd, 0.0, max_steps / 2u, max_dist, travelled);
         var rc: vec3<f32>;
         if (rh.hit) {
             p = start + rd * rh.t;

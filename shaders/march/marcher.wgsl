@@ -12,9 +12,7 @@
 // docs/render.md, "Why cone on and off differed").
 //
 // Steps are over-relaxed (Keinert et al.'s check: an over-relaxed step stands only if the
-// free balls of its two ends overlap, so the segment stays verified), and a near miss's
-// closest approach, which sets its glow, is found by parabolic steps instead of being left
-// to wherever the samples fell.
+// free balls of its two ends overlap, so the segment stays verified).
 
 // Marching stops when g falls below this many pixel footprints (then refinement starts).
 const HIT_TOL_PX: f32 = 0.1;
@@ -23,8 +21,6 @@ const REFINE_STEPS: u32 = 4u;
 // Over-relaxed steps (omega * g), checked: if the free balls of two samples do not overlap
 // the step is undone and the ray goes on with plain steps.
 const OVER_RELAX: f32 = 1.6;
-// Parabolic steps onto a near miss's closest approach (glow), see below.
-const GLOW_REFINE_STEPS: u32 = 3u;
 
 struct Hit {
     t: f32,          // distance along the ray of the hit (or where marching stopped)
@@ -41,8 +37,7 @@ fn threshold_gap(d: f32, t: f32, eps_px: f32) -> f32 {
 
 // `path0` is the length of the path before `ro` (0 for a primary ray; for a reflection the
 // distance the primary ray travelled), so the threshold follows the pixel's footprint.
-// `glow`: measure the closest approach (min_ratio) precisely, for the near-miss glow.
-fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dist: f32, path0: f32, glow: bool) -> Hit {
+fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dist: f32, path0: f32) -> Hit {
     let eps_px = globals.march.y;
     // g has Lipschitz constant L + eps * pixel angle along the ray, so a step of
     // g / (L + eps * pixel angle) never crosses g = 0.
@@ -57,12 +52,6 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
     var g_prev = 1e9;
     var step_prev = 0.0;
     var omega = OVER_RELAX;
-    // The last two samples of d / footprint (for the closest-approach refinement).
-    var ta = -1.0;
-    var ra = 1e9;
-    var tb = -1.0;
-    var rb = 1e9;
-    let glow_reach = globals.glow.w;
     var i = 0u;
     loop {
         if (i >= max_steps || t > max_dist) {
@@ -88,44 +77,6 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
             h.d = max(d, 0.0);
             return h;
         }
-        let r = d / fp;
-        if (glow && tb > ta && ta >= 0.0 && rb < ra && rb <= r && rb < glow_reach) {
-            // The previous sample is a local minimum of d / footprint within glow reach:
-            // the glow of a near miss depends on the closest approach, which the samples
-            // only bracket (and where they fall depends on the ray's start). Parabolic
-            // steps through the bracket converge onto it.
-            var a = ta;
-            var fa = ra;
-            var b = tb;
-            var fb = rb;
-            var c = t;
-            var fc = r;
-            for (var k = 0u; k < GLOW_REFINE_STEPS; k = k + 1u) {
-                let p = (b - a) * (fb - fc);
-                let q = (b - c) * (fb - fa);
-                let den = p - q;
-                var x = 0.5 * (a + c);
-                if (abs(den) > 1e-12) {
-                    x = b - 0.5 * ((b - a) * p - (b - c) * q) / den;
-                }
-                x = clamp(x, a + 0.01 * (c - a), c - 0.01 * (c - a));
-                let fpx = footprint(path0 + x);
-                g_detail = fpx;
-                let fx = map(ro + rd * x) / fpx;
-                i = i + 1u;
-                h.min_ratio = min(h.min_ratio, fx);
-                if (x < b) {
-                    if (fx < fb) { c = b; fc = fb; b = x; fb = fx; } else { a = x; fa = fx; }
-                } else {
-                    if (fx < fb) { a = b; fa = fb; b = x; fb = fx; } else { c = x; fc = fx; }
-                }
-            }
-            g_detail = fp;
-        }
-        ta = tb;
-        ra = rb;
-        tb = t;
-        rb = r;
         if (g < HIT_TOL_PX * fp && g_prev > g) {
             // Close to the threshold and approaching it. A hit needs a sample with g < 0
             // (the ray entered the threshold); a secant probe aimed just past the crossing
