@@ -18,6 +18,8 @@
 const HIT_TOL_PX: f32 = 0.1;
 // Evaluations after that to converge onto the crossing of g.
 const REFINE_STEPS: u32 = 4u;
+// Refinement ends early once |g| is below this many footprints at a point inside a bracket.
+const CONVERGED_PX: f32 = 1e-5;
 // Over-relaxed steps (omega * g), checked: if the free balls of two samples do not overlap
 // the step is undone and the ray goes on with plain steps.
 const OVER_RELAX: f32 = 1.6;
@@ -123,6 +125,13 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
                 probes = probes + 1u;
                 let gn = threshold_gap(dn, path0 + tn, eps_px);
                 h.min_ratio = min(h.min_ratio, dn / footprint(path0 + tn));
+                if (abs(gn) < CONVERGED_PX * footprint(path0 + tn) && hi >= 0.0) {
+                    // Converged onto the crossing (a bracket exists): stop here.
+                    h.hit = true;
+                    h.t = tn;
+                    h.d = max(dn, 0.0);
+                    return h;
+                }
                 if (gn < 0.0) {
                     hi = tn;
                     g_hi = gn;

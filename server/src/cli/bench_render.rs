@@ -84,8 +84,8 @@ pub fn run(a: BenchRenderArgs) -> anyhow::Result<()> {
     }
     println!("adapter: {} ({:?}, {:?}); {w}x{h}; synthetic frame at t = {} s; {} runs per mode, median", info.name, info.device_type, info.backend, a.time, a.runs);
     println!();
-    println!("| scene | open | ms cone off | ms cone on | speed-up | primary evals/px off | primary+cone evals/px on | cone evals/px | fewer primary evals | px > 2/255 | mean abs diff | max diff |");
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("| scene | open | ms cone off | ms cone on | speed-up | primary evals/px off | primary+cone evals/px on | cone evals/px | fewer primary evals | all evals/px off | on | bound if primary were free | px > 2/255 | mean abs diff | max diff |");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let on = RenderOptions { cone: true, ..base.clone() };
     let off = RenderOptions { cone: false, ..base.clone() };
     for name in &names {
@@ -109,7 +109,7 @@ pub fn run(a: BenchRenderArgs) -> anyhow::Result<()> {
         let p_off = x.stats.primary_per_pixel();
         let p_on = y.stats.primary_with_cone_per_pixel();
         println!(
-            "| {name} | {} | {:.1} | {:.1} | {:.2}x | {:.1} | {:.1} | {:.2} | {:.0}% | {:.3}% | {:.3} | {} |",
+            "| {name} | {} | {:.1} | {:.1} | {:.2}x | {:.1} | {:.1} | {:.2} | {:.0}% | {:.1} | {:.1} | {:.2}x | {:.3}% | {:.3} | {} |",
             if catalog().get(name).map(|s| s.open).unwrap_or(false) { "yes" } else { "no" },
             m_off,
             m_on,
@@ -118,6 +118,10 @@ pub fn run(a: BenchRenderArgs) -> anyhow::Result<()> {
             p_on,
             y.stats.cone_per_pixel(),
             100.0 * (1.0 - p_on / p_off),
+            x.stats.total_per_pixel(),
+            y.stats.total_per_pixel(),
+            // Amdahl in evaluations: the frame's speed-up if primary marching cost nothing.
+            x.stats.total_per_pixel() / (x.stats.total_per_pixel() - p_off).max(1e-9),
             100.0 * d.frac_over,
             d.mean_abs,
             d.max
