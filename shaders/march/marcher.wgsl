@@ -21,8 +21,10 @@ const REFINE_STEPS: u32 = 4u;
 // Refinement ends early once |g| is below this many footprints at a point inside a bracket.
 const CONVERGED_PX: f32 = 1e-5;
 // Over-relaxed steps (omega * g), checked: if the free balls of two samples do not overlap
-// the step is undone and the ray goes on with plain steps.
+// the step is undone and omega drops to 1, then recovers by OMEGA_RECOVERY per step (a ray
+// that once passed close to an edge still over-relaxes later, e.g. skimming a far floor).
 const OVER_RELAX: f32 = 1.6;
+const OMEGA_RECOVERY: f32 = 0.05;
 
 struct Hit {
     t: f32,          // distance along the ray of the hit (or where marching stopped)
@@ -173,6 +175,7 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
         t_prev = t;
         g_prev = g;
         step_prev = omega * g * step_scale;
+        omega = min(omega + OMEGA_RECOVERY, OVER_RELAX);
         t = t + step_prev;
     }
     h.t = min(t, max_dist);
