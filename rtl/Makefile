@@ -2,7 +2,7 @@
 #   make lint                    verilator --lint-only -Wall over every top (all scenes)
 #   make test                    float vectors (4 widths) + many-pixel frames vs the Rust model
 #   make synth SCENE=box [CORES=4] [FRAC=18]   yosys statistics of one scene's GPU
-#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0]   build the harness, print its path
+#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0] [SPLIT=2000]   build the harness, print its path
 # Builds go to ../target/fpga-sim, shared with the server's model cache (server/src/fpga/model.rs).
 SHELL := /bin/bash
 VERILATOR ?= verilator
@@ -12,7 +12,11 @@ SCENE ?= box
 CORES ?= 4
 FRAC ?= 18
 OPT ?= -O3
-COPT ?= $(OPT)
+# C++ optimisation of the model. With the model split into functions of at most SPLIT
+# statements (--output-split-cfuncs) -O2 runs as fast as -O3 and builds ~10x faster than
+# the unsplit -O3 model (docs/fpga.md, "Verilator speed").
+COPT ?= -O2
+SPLIT ?= 2000
 scene_id = $(strip $(if $(filter box,$(1)),0,$(if $(filter crosses,$(1)),1,$(if $(filter box_minus_sphere,$(1)),2,$(if $(filter shapes,$(1)),3,$(if $(filter menger,$(1)),4,$(if $(filter sierpinski,$(1)),5,bad)))))))
 INC := -Ifloat -Icommon -Ivector -Isdf -Iscenes -Imarch -Itop
 SRC := $(wildcard float/*.v common/*.v vector/*.v sdf/*.v scenes/*.v march/*.v top/*.v)
@@ -66,7 +70,7 @@ SIM_DIR = $(if $(OBJ),$(OBJ),$(BUILD)/sim_$(SCENE)_c$(CORES)_f$(FRAC))
 sim:
 	@test "$(call scene_id,$(SCENE))" != bad || { echo "unknown SCENE=$(SCENE) (one of: $(SCENES))"; exit 2; }
 	@mkdir -p $(SIM_DIR)
-	@$(VERILATOR) --cc --exe --build $(OPT) --x-assign fast --x-initial fast --noassert -Wno-fatal -j 2 \
+	@$(VERILATOR) --cc --exe --build $(OPT) --output-split-cfuncs $(SPLIT) --x-assign fast --x-initial fast --noassert -Wno-fatal -j 2 \
 	  -CFLAGS "-DFP_FRAC_INFO=$(FRAC)" -MAKEFLAGS "OPT_FAST=$(COPT) OPT_SLOW=-O1 OPT_GLOBAL=-O2" lint.vlt +define+FP_FRAC=$(FRAC) $(INC) $(SRC) $(abspath sim/harness.cpp) \
 	  --top-module raybeat_top -GSCENE=$(call scene_id,$(SCENE)) -GCORES=$(CORES) -Mdir $(SIM_DIR) -o harness >$(SIM_DIR)/build.log 2>&1 \
 	  || { tail -20 $(SIM_DIR)/build.log; exit 1; }

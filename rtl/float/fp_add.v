@@ -17,45 +17,59 @@ module fp_add (
   localparam integer SW = F + 2 + G;  // carry + hidden + fraction + guard
   localparam [9:0] HIDDEN_POS = 10'(F + G);
 
-  // ---- stage 1: order, align, add
-  wire swap = i_b[`FP_W-2:0] > i_a[`FP_W-2:0];
-  wire [`FP_W-1:0] big = swap ? i_b : i_a;
-  wire [`FP_W-1:0] sml = swap ? i_a : i_b;
-  wire [7:0] e_big = big[`FP_W-2-:8];
-  wire [7:0] e_sml = sml[`FP_W-2-:8];
-  wire [SW-1:0] m_big = (e_big == 8'd0) ? {SW{1'b0}} : {2'b01, big[F-1:0], {G{1'b0}}};
-  wire [SW-1:0] m_sml0 = (e_sml == 8'd0) ? {SW{1'b0}} : {2'b01, sml[F-1:0], {G{1'b0}}};
-  wire [7:0] dexp = e_big - e_sml;
-  wire [SW-1:0] m_sml = (dexp >= 8'(SW)) ? {SW{1'b0}} : (m_sml0 >> dexp);
-  wire same_sign = big[`FP_W-1] == sml[`FP_W-1];
+  // Each stage loads its registers only when its input is valid (a clock enable): an empty
+  // or finished slot leaves them as they were, which nothing downstream reads. The stage's
+  // logic is written inside its always block, so the simulator skips it for such a slot.
+  `include "lead_one.vh"
 
+  // ---- stage 1: order, align, add
   reg [SW-1:0] s1_sum = {SW{1'b0}};
   reg [7:0] s1_exp = 8'd0;
   reg s1_sign = 1'b0;
   reg s1_valid = 1'b0;
-  always @(posedge clk) begin
-    s1_sum <= same_sign ? m_big + m_sml : m_big - m_sml;
-    s1_exp <= e_big;
-    s1_sign <= big[`FP_W-1];
+  /* verilator lint_off BLKSEQ */  // the stage's combinational values, local to the block
+  always @(posedge clk) begin : stage1
+    reg swap, same_sign;
+    reg [`FP_W-1:0] big, sml;
+    reg [7:0] e_big, e_sml, dexp;
+    reg [SW-1:0] m_big, m_sml;
     s1_valid <= i_valid;
+    if (i_valid) begin
+      swap = i_b[`FP_W-2:0] > i_a[`FP_W-2:0];
+      big = swap ? i_b : i_a;
+      sml = swap ? i_a : i_b;
+      e_big = big[`FP_W-2-:8];
+      e_sml = sml[`FP_W-2-:8];
+      m_big = (e_big == 8'd0) ? {SW{1'b0}} : {2'b01, big[F-1:0], {G{1'b0}}};
+      m_sml = (e_sml == 8'd0) ? {SW{1'b0}} : {2'b01, sml[F-1:0], {G{1'b0}}};
+      dexp = e_big - e_sml;
+      m_sml = m_sml >> dexp;  // a shift of SW or more gives 0
+      same_sign = big[`FP_W-1] == sml[`FP_W-1];
+      s1_sum <= same_sign ? m_big + m_sml : m_big - m_sml;
+      s1_exp <= e_big;
+      s1_sign <= big[`FP_W-1];
+    end
   end
 
   // ---- stage 2: normalise, truncate
-  `include "lead_one.vh"
-  wire [9:0] lead = 10'(lead_one64({{(64-SW){1'b0}}, s1_sum}));
-  wire signed [10:0] exp_n = $signed({3'b000, s1_exp}) + $signed({1'b0, lead}) - $signed({1'b0, HIDDEN_POS});
-  // the top bit is the leading one and the guard bits are dropped (truncation)
-  /* verilator lint_off UNUSEDSIGNAL */
-  wire [SW-1:0] norm = s1_sum << (10'(SW - 1) - lead);
-  /* verilator lint_on UNUSEDSIGNAL */
-  wire [F-1:0] frac = norm[SW-2-:F];
-
   initial o_valid = 1'b0;
   initial o_sum = {`FP_W{1'b0}};
-  always @(posedge clk) begin
+  always @(posedge clk) begin : stage2
+    reg [9:0] lead;
+    reg signed [10:0] exp_n;
+    /* verilator lint_off UNUSEDSIGNAL */
+    reg [SW-1:0] norm;  // its carry and guard bits are dropped
+    /* verilator lint_on UNUSEDSIGNAL */
     o_valid <= s1_valid;
-    if (s1_sum == {SW{1'b0}} || exp_n <= 0) o_sum <= {`FP_W{1'b0}};
-    else if (exp_n > 255) o_sum <= {s1_sign, 8'hff, {F{1'b1}}};
-    else o_sum <= {s1_sign, exp_n[7:0], frac};
+    if (s1_valid) begin
+      lead = 10'(lead_one64({{(64-SW){1'b0}}, s1_sum}));
+      exp_n = $signed({3'b000, s1_exp}) + $signed({1'b0, lead}) - $signed({1'b0, HIDDEN_POS});
+      // the top bit is the leading one and the guard bits are dropped (truncation)
+      norm = s1_sum << (10'(SW - 1) - lead);
+      if (s1_sum == {SW{1'b0}} || exp_n <= 0) o_sum <= {`FP_W{1'b0}};
+      else if (exp_n > 255) o_sum <= {s1_sign, 8'hff, {F{1'b1}}};
+      else o_sum <= {s1_sign, exp_n[7:0], norm[SW-2-:F]};
+    end
   end
+  /* verilator lint_on BLKSEQ */
 endmodule

@@ -14,35 +14,44 @@ module fp_wrap_pow2 (
   localparam integer F = `FP_FRAC;
   localparam integer FB = F + 4;     // fractional bits of the fixed-point form
   localparam integer XW = 16 + FB;   // k <= 15 integer bits plus sign
-  wire [7:0] ea = i_a[`FP_W-2-:8];
-  wire [XW-1:0] mant = {{(XW-F-1){1'b0}}, 1'b1, i_a[F-1:0]};
-  // |a| * 2^FB = mant * 2^(ea - 127 - F + FB)
-  wire signed [9:0] sh = $signed({2'b00, ea}) - 10'sd127 + 10'sd4;
-  wire [XW-1:0] fixed_mag = (ea == 8'd0) ? {XW{1'b0}}
-                          : (sh >= 0) ? ((sh >= $signed(10'(XW))) ? {XW{1'b0}} : (mant << sh))
-                          : ((-sh > $signed(10'(F + 1))) ? {XW{1'b0}} : (mant >> (-sh)));
-  wire [XW-1:0] fixed = i_a[`FP_W-1] ? -fixed_mag : fixed_mag;
-  // keep the low k+FB bits, sign-extended from bit k+FB-1
-  wire [5:0] top = 6'(FB) + {2'b00, i_k} - 6'd1;
-  wire [XW-1:0] low_mask = ({XW{1'b1}} >> (6'(XW - 1) - top));
-  /* verilator lint_off UNUSEDSIGNAL */
-  wire [63:0] fixed64 = {{(64-XW){1'b0}}, fixed};  // index space for any top < 64
-  /* verilator lint_on UNUSEDSIGNAL */
-  wire neg = fixed64[top];
-  wire [XW-1:0] wrapped = neg ? (fixed | ~low_mask) : (fixed & low_mask);
-  wire [XW-1:0] wmag = neg ? -wrapped : wrapped;
   `include "lead_one.vh"
-  wire [5:0] lead = lead_one64({{(64-XW){1'b0}}, wmag});
-  // leading one on top and low bits dropped (truncation)
-  /* verilator lint_off UNUSEDSIGNAL */
-  wire [XW-1:0] norm = wmag << (6'(XW - 1) - lead);
-  wire [F-1:0] frac = norm[XW-2-:F];
-  /* verilator lint_on UNUSEDSIGNAL */
-  wire [7:0] exp_w = 8'd127 + {2'b00, lead} - 8'(FB);
+  // The register loads only when the operand is valid (a clock enable; nothing reads it for
+  // an empty slot), and the logic sits inside the enabled branch so the simulator skips it.
   initial o_valid = 1'b0;
   initial o_y = {`FP_W{1'b0}};
-  always @(posedge clk) begin
+  /* verilator lint_off BLKSEQ */  // the stage's combinational values, local to the block
+  always @(posedge clk) begin : stage
+    reg [7:0] ea, exp_w;
+    reg [XW-1:0] mant, fixed_mag, fixed, low_mask, wrapped, wmag;
+    reg signed [9:0] sh;
+    reg [5:0] top, lead;
+    /* verilator lint_off UNUSEDSIGNAL */
+    reg [63:0] fixed64;  // index space for any top < 64
+    reg [XW-1:0] norm;   // leading one on top; low bits dropped (truncation)
+    /* verilator lint_on UNUSEDSIGNAL */
+    reg neg;
     o_valid <= i_valid;
-    o_y <= (wmag == {XW{1'b0}}) ? {`FP_W{1'b0}} : {neg, exp_w, frac};
+    if (i_valid) begin
+      ea = i_a[`FP_W-2-:8];
+      mant = {{(XW-F-1){1'b0}}, 1'b1, i_a[F-1:0]};
+      // |a| * 2^FB = mant * 2^(ea - 127 - F + FB)
+      sh = $signed({2'b00, ea}) - 10'sd127 + 10'sd4;
+      fixed_mag = (ea == 8'd0) ? {XW{1'b0}}
+                : (sh >= 0) ? ((sh >= $signed(10'(XW))) ? {XW{1'b0}} : (mant << sh))
+                : ((-sh > $signed(10'(F + 1))) ? {XW{1'b0}} : (mant >> (-sh)));
+      fixed = i_a[`FP_W-1] ? -fixed_mag : fixed_mag;
+      // keep the low k+FB bits, sign-extended from bit k+FB-1
+      top = 6'(FB) + {2'b00, i_k} - 6'd1;
+      low_mask = ({XW{1'b1}} >> (6'(XW - 1) - top));
+      fixed64 = {{(64-XW){1'b0}}, fixed};
+      neg = fixed64[top];
+      wrapped = neg ? (fixed | ~low_mask) : (fixed & low_mask);
+      wmag = neg ? -wrapped : wrapped;
+      lead = lead_one64({{(64-XW){1'b0}}, wmag});
+      norm = wmag << (6'(XW - 1) - lead);
+      exp_w = 8'd127 + {2'b00, lead} - 8'(FB);
+      o_y <= (wmag == {XW{1'b0}}) ? {`FP_W{1'b0}} : {neg, exp_w, norm[XW-2-:F]};
+    end
   end
+  /* verilator lint_on BLKSEQ */
 endmodule

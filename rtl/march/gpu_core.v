@@ -54,7 +54,8 @@ module gpu_core #(
   /* verilator lint_off UNUSEDSIGNAL */
   wire dir_v;  // aligned with head_d's own valid bit
   /* verilator lint_on UNUSEDSIGNAL */
-  raygen u_rg (.clk(clk), .i_valid(head[`ST_VALID]), .i_x(head[`ST_X]), .i_y(head[`ST_Y]), .i_w(i_w), .i_h(i_h),
+  // only a fresh pixel needs a ray: re-entries keep theirs (the generator's clock enable)
+  raygen u_rg (.clk(clk), .i_valid(head[`ST_VALID] && head[`ST_FRESH]), .i_x(head[`ST_X]), .i_y(head[`ST_Y]), .i_w(i_w), .i_h(i_h),
                .i_zplane(i_zplane), .i_m(i_m), .o_valid(dir_v), .o_dir(dir));
   delay #(.WIDTH(`ST_W), .N(RAYGEN_LAT)) u_dh (.clk(clk), .d(head), .q(head_d));
   reg [`ST_W-1:0] filled;

@@ -25,7 +25,9 @@ module march_core #(
   /* verilator lint_off UNUSEDSIGNAL */
   wire dv, sv, pv, zv;  // the state word's own valid bit is the one used
   /* verilator lint_on UNUSEDSIGNAL */
-  scene_sdf #(.SCENE(SCENE)) u_sdf (.clk(clk), .i_valid(i_st[`ST_VALID]), .i_p(i_st[`ST_POS]), .i_par(i_par), .i_rep(i_rep), .o_valid(dv), .o_d(d));
+  // only a pixel still marching enables the SDF and step units (their clock enables)
+  wire marching = i_st[`ST_VALID] && i_st[`ST_STATUS] == `S_ACTIVE;
+  scene_sdf #(.SCENE(SCENE)) u_sdf (.clk(clk), .i_valid(marching), .i_p(i_st[`ST_POS]), .i_par(i_par), .i_rep(i_rep), .o_valid(dv), .o_d(d));
   wire [`ST_W-1:0] st1, st2;
   delay #(.WIDTH(`ST_W), .N(SDF_LAT)) u_d1 (.clk(clk), .d(i_st), .q(st1));
   wire hit1;
