@@ -2,7 +2,7 @@
 #   make lint                    verilator --lint-only -Wall over every top (all scenes)
 #   make test                    float vectors (4 widths) + many-pixel frames vs the Rust model
 #   make synth SCENE=box [CORES=4] [FRAC=18]   yosys statistics of one scene's GPU
-#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0] [SPLIT=2000]   build the harness, print its path
+#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0] [SPLIT=2000] [PGO=1]   build the harness, print its path
 # Builds go to ../target/fpga-sim, shared with the server's model cache (server/src/fpga/model.rs).
 SHELL := /bin/bash
 VERILATOR ?= verilator
@@ -17,6 +17,9 @@ OPT ?= -O3
 # the unsplit -O3 model (docs/fpga.md, "Verilator speed").
 COPT ?= -O2
 SPLIT ?= 2000
+# PGO=1: also profile-guided C++ (gcc): build instrumented, render a 160x120 frame of the
+# source camera, rebuild with the profile (three compiles; about 6% fewer CPU seconds).
+PGO ?= 0
 scene_id = $(strip $(if $(filter box,$(1)),0,$(if $(filter crosses,$(1)),1,$(if $(filter box_minus_sphere,$(1)),2,$(if $(filter shapes,$(1)),3,$(if $(filter menger,$(1)),4,$(if $(filter sierpinski,$(1)),5,bad)))))))
 INC := -Ifloat -Icommon -Ivector -Isdf -Iscenes -Imarch -Itop
 SRC := $(wildcard float/*.v common/*.v vector/*.v sdf/*.v scenes/*.v march/*.v top/*.v)
@@ -74,6 +77,15 @@ sim:
 	  -CFLAGS "-DFP_FRAC_INFO=$(FRAC)" -MAKEFLAGS "OPT_FAST=$(COPT) OPT_SLOW=-O1 OPT_GLOBAL=-O2" lint.vlt +define+FP_FRAC=$(FRAC) $(INC) $(SRC) $(abspath sim/harness.cpp) \
 	  --top-module raybeat_top -GSCENE=$(call scene_id,$(SCENE)) -GCORES=$(CORES) -Mdir $(SIM_DIR) -o harness >$(SIM_DIR)/build.log 2>&1 \
 	  || { tail -20 $(SIM_DIR)/build.log; exit 1; }
+	@if [ "$(PGO)" = 1 ]; then \
+	  pgo() { rm -f $(SIM_DIR)/*.o $(SIM_DIR)/*.a $(SIM_DIR)/harness; \
+	    $(MAKE) -s -C $(SIM_DIR) -f Vraybeat_top.mk OPT_FAST="$(COPT) $$1" OPT_SLOW=-O1 OPT_GLOBAL=-O2 LDFLAGS="$$2" harness >>$(SIM_DIR)/build.log 2>&1 \
+	      || { tail -20 $(SIM_DIR)/build.log; exit 1; }; }; \
+	  rm -f $(SIM_DIR)/*.gcda; \
+	  pgo -fprofile-generate -fprofile-generate; \
+	  ( grep -v '^#' $(VEC)/speed/box.regs; echo "w 1 a0"; echo "w 2 78"; echo go; echo quit ) | $(SIM_DIR)/harness >/dev/null || exit 1; \
+	  pgo "-fprofile-use -fprofile-correction -Wno-missing-profile" ""; \
+	fi
 	@echo $(abspath $(SIM_DIR))/harness
 
 # ---- yosys: coarse-grained cells (adders, multipliers, muxes), flip-flop and memory bits

@@ -30,3 +30,20 @@ fn committed_gpu_frame_vectors_equal_the_model_output() {
         assert!(committed == text, "{} is stale: run `cargo run -- fpga vectors`", p.display());
     }
 }
+
+#[test]
+fn speed_register_files_are_the_source_camera_registers() {
+    // `rtl/sim/cpu_frames.py` times the harness on these files: they must be exactly what
+    // `Registers::source_camera` writes, so the timed frame is the one the cycle tables count.
+    use raybeat::fpga::float::FP27;
+    use raybeat::fpga::registers::Registers;
+    use raybeat::fpga::sdf::FpgaScene;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/vectors/speed");
+    for scene in [FpgaScene::Box, FpgaScene::Crosses] {
+        let p = root.join(format!("{}.regs", scene.name()));
+        let committed = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        let lines: Vec<&str> = committed.lines().filter(|l| !l.starts_with('#')).collect();
+        let want: Vec<String> = Registers::source_camera(scene, 640, 480).bits(FP27).writes().iter().map(|(a, v)| format!("w {a:x} {v:x}")).collect();
+        assert_eq!(lines, want, "{} differs from Registers::source_camera", p.display());
+    }
+}

@@ -62,7 +62,7 @@ module fp_add (
     /* verilator lint_on UNUSEDSIGNAL */
     o_valid <= s1_valid;
     if (s1_valid) begin
-      lead = 10'(lead_one64({{(64-SW){1'b0}}, s1_sum}));
+      lead = 10'(lead_one32({{(32-SW){1'b0}}, s1_sum}));  // SW <= 28 for F <= 23
       exp_n = $signed({3'b000, s1_exp}) + $signed({1'b0, lead}) - $signed({1'b0, HIDDEN_POS});
       // the top bit is the leading one and the guard bits are dropped (truncation)
       norm = s1_sum << (10'(SW - 1) - lead);
