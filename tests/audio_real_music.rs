@@ -75,7 +75,8 @@ fn rendered_midi_songs_score_against_their_midi_ground_truth() {
     let mut beat_fs = Vec::new();
     let mut onset_fs = Vec::new();
     let mut amlts = Vec::new();
-    println!("| song | MIDI BPM | est BPM | beat F | CMLt | AMLt | onset F |");
+    let mut downbeat_fs = Vec::new();
+    println!("| song | MIDI BPM | est BPM | beat F | CMLt | AMLt | downbeat F | onset F |");
     for (mid, wav) in &songs {
         let truth = midi_truth(&std::fs::read(mid).unwrap(), 0.03).unwrap();
         let audio = decode_file(wav).unwrap();
@@ -83,14 +84,16 @@ fn rendered_midi_songs_score_against_their_midi_ground_truth() {
         let bf = beat_f(&truth.beats, &s.beats);
         let c = continuity(&truth.beats, &s.beats);
         let of = onset_f(&truth.onsets, &s.onsets).f_measure;
+        let df = beat_f(&truth.downbeats, &s.downbeats);
         println!(
-            "| {} | {:.1} | {:.1} | {bf:.3} | {:.3} | {:.3} | {of:.3} |",
+            "| {} | {:.1} | {:.1} | {bf:.3} | {:.3} | {:.3} | {df:.3} | {of:.3} |",
             mid.file_stem().unwrap().to_string_lossy(),
             truth.tempi[0].1,
             s.tempo_bpm,
             c.cml_t,
             c.aml_t
         );
+        downbeat_fs.push(df);
         assert!(s.frames.iter().all(|f| f.all_finite()));
         beat_fs.push(bf);
         onset_fs.push(of);
@@ -111,6 +114,11 @@ fn rendered_midi_songs_score_against_their_midi_ground_truth() {
     // sixteenths at 192 BPM) does not. The floors pin this version; a regression fails.
     assert!(mean(&onset_fs) >= 0.85, "mean onset F {}", mean(&onset_fs));
     assert!(at_target >= 7, "beat F >= 0.95 on only {at_target} songs: {beat_fs:?}");
+    // Downbeats: counting bars from the first tracked beat (the previous version) scored a
+    // mean downbeat F of 0.10 here; the harmonic-change estimate reaches 0.45 (4 songs
+    // above 0.79, docs/analysis.md). Pinned below that.
+    println!("mean downbeat F {:.3}", mean(&downbeat_fs));
+    assert!(mean(&downbeat_fs) >= 0.4, "mean downbeat F {}", mean(&downbeat_fs));
     let aml_ok = amlts.iter().filter(|a| **a >= 0.9).count();
     assert!(aml_ok >= 9, "AMLt >= 0.9 on only {aml_ok} songs: {amlts:?}");
 }

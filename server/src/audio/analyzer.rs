@@ -12,6 +12,7 @@
 //! the analyzer has heard). Onsets and beats carry their own true times.
 
 use super::beat::{BeatConfig, BeatTracker};
+use super::downbeat::{DownbeatConfig, DownbeatTracker};
 use super::decode::{validate_format, DecodedAudio};
 use super::envelope::{Envelope, Transient, TransientConfig};
 use super::lfo::{self, LfoConfig, SequencerConfig};
@@ -46,6 +47,7 @@ pub struct AnalyzerConfig {
     pub onset: OnsetConfig,
     pub tempo: TempoConfig,
     pub beat: BeatConfig,
+    pub downbeat: DownbeatConfig,
     pub lfos: Vec<LfoConfig>,
     pub sequencers: Vec<SequencerConfig>,
 }
@@ -62,6 +64,7 @@ impl Default for AnalyzerConfig {
             onset: OnsetConfig::default(),
             tempo: TempoConfig::default(),
             beat: BeatConfig::default(),
+            downbeat: DownbeatConfig::default(),
             lfos: lfo::default_lfos(),
             sequencers: lfo::default_sequencers(),
         }
@@ -127,6 +130,7 @@ pub struct Analyzer {
     next_hop_end: u64,
     tempo: TempoEstimator,
     beat: BeatTracker,
+    downbeat: DownbeatTracker,
     spectrum: Spectrum,
     bands: BandMap,
     group_bins: [(usize, usize); 4],
@@ -153,6 +157,7 @@ impl Analyzer {
         validate_format("stream", sample_rate, channels)?;
         cfg.validate()?;
         let onset = OnsetDetector::new(sample_rate, cfg.onset);
+        let onset_bins = onset.log_spectrum().len();
         let ring_len = cfg.fft_size.max(onset.window()).next_power_of_two();
         let hop = onset.hop();
         let hop_s = hop as f64 / sample_rate as f64;
@@ -178,6 +183,7 @@ impl Analyzer {
             onset,
             tempo,
             beat,
+            downbeat: DownbeatTracker::new(onset_bins, cfg.downbeat),
             spectrum: Spectrum::new(cfg.fft_size),
             bands: BandMap::new(sample_rate, cfg.fft_size),
             group_bins,
@@ -345,8 +351,10 @@ impl Analyzer {
         }
         self.acc.onset_strength = self.acc.onset_strength.max(step.above);
         self.tempo.push(step.flux);
+        self.downbeat.hop(self.onset.log_spectrum());
         let bpm = self.lock_bpm.or(self.tempo.bpm);
         if let Some(bt) = self.beat.step(step.flux, now, bpm) {
+            self.downbeat.beat();
             self.acc.beats.push(bt);
             if self.beat_log.len() >= BEAT_LOG_CAP {
                 self.beat_log.remove(0);
@@ -398,8 +406,11 @@ impl Analyzer {
         for &bt in &self.acc.beats {
             self.beat_index += 1;
             self.last_beat = Some(bt);
+            // sequencer steps count from a bar start (plus one bar, so the first beats before
+            // the first downbeat are steps too)
+            let step = self.beat_index - self.downbeat.slot() as i64 + super::downbeat::BEATS_PER_BAR as i64;
             for (i, s) in self.cfg.sequencers.iter().enumerate() {
-                if lfo::sequencer_step_active(s, self.beat_index) {
+                if lfo::sequencer_step_active(s, step) {
                     self.seq_trigger[i] = Some(bt);
                 }
             }
@@ -417,7 +428,7 @@ impl Analyzer {
             }
             None => (0.0, 0.0),
         };
-        let bar_beat = if self.beat_index >= 0 { self.beat_index.rem_euclid(4) as f32 } else { 0.0 };
+        let bar_beat = if self.beat_index >= 0 { self.downbeat.bar_position(self.beat_index) as f32 } else { 0.0 };
         frame.beat = Beat {
             bpm: bpm.unwrap_or(frame.beat.bpm),
             confidence: if locked { 1.0 } else { self.tempo.confidence },
@@ -428,7 +439,8 @@ impl Analyzer {
             on_beat,
             locked,
         };
-        let beat_pos = if self.beat_index >= 0 { self.beat_index as f64 + phase as f64 } else { 0.0 };
+        // LFO periods are in bars: count beats from the bar start
+        let beat_pos = if self.beat_index >= 0 { (self.beat_index - self.downbeat.slot() as i64) as f64 + phase as f64 } else { 0.0 };
         for l in &self.cfg.lfos {
             frame.lfos.insert(l.name.clone(), lfo::lfo_value(l, beat_pos));
         }
@@ -474,6 +486,8 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
 pub struct SongAnalysis {
     pub frames: Vec<ParamFrame>,
     pub beats: Vec<f64>,
+    /// The beats the tracker placed at a bar start (as the frames' `bar_phase` saw them then).
+    pub downbeats: Vec<f64>,
     pub onsets: Vec<f64>,
     /// Song tempo: 60 / median inter-beat interval (the last estimate when under 2 beats).
     pub tempo_bpm: f32,
@@ -503,6 +517,11 @@ pub fn analyze(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn Fn
     frames.extend(an.finish());
     beats.extend(an.take_beats());
     let onsets: Vec<f64> = frames.iter().flat_map(|f| f.onset_times.iter().copied()).collect();
+    let downbeats: Vec<f64> = frames
+        .iter()
+        .filter(|f| f.beat.on_beat && f.beat.index >= 0 && (4.0 * f.beat.bar_phase + 1e-4).floor() == 0.0)
+        .filter_map(|f| beats.get(f.beat.index as usize).copied())
+        .collect();
     let mut ibis: Vec<f64> = beats.windows(2).map(|w| w[1] - w[0]).collect();
     let tempo_bpm = if ibis.is_empty() {
         frames.last().map(|f| f.beat.bpm).unwrap_or(120.0)
@@ -517,6 +536,7 @@ pub fn analyze(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn Fn
     Ok(SongAnalysis {
         frames,
         beats,
+        downbeats,
         onsets,
         tempo_bpm,
         confidence,

@@ -11,6 +11,9 @@ pub struct MidiTruth {
     /// Every quarter note up to the last note onset, in seconds, on the grid the notes sit on
     /// (see [`grid_offset_ticks`]).
     pub beats: Vec<f64>,
+    /// Bar starts on the same grid, from the file's first time signature (4/4 without one;
+    /// later time-signature changes are not followed).
+    pub downbeats: Vec<f64>,
     /// Ticks by which the notes' sixteenth grid is shifted from the file's grid (negative:
     /// the notes come early).
     pub grid_offset_ticks: i64,
@@ -52,12 +55,16 @@ pub fn midi_truth(bytes: &[u8], merge_s: f64) -> Result<MidiTruth> {
     };
     let mut changes: Vec<(u64, u32)> = Vec::new();
     let mut notes: Vec<u64> = Vec::new();
+    let mut time_sig: Option<(u8, u8)> = None;
     for track in &smf.tracks {
         let mut tick = 0u64;
         for ev in track {
             tick += ev.delta.as_int() as u64;
             match ev.kind {
                 TrackEventKind::Meta(MetaMessage::Tempo(us)) => changes.push((tick, us.as_int())),
+                TrackEventKind::Meta(MetaMessage::TimeSignature(num, denom_pow, _, _)) if time_sig.is_none() => {
+                    time_sig = Some((num, denom_pow))
+                }
                 TrackEventKind::Midi { message: MidiMessage::NoteOn { vel, .. }, .. } if vel.as_int() > 0 => {
                     notes.push(tick)
                 }
@@ -73,6 +80,14 @@ pub fn midi_truth(bytes: &[u8], merge_s: f64) -> Result<MidiTruth> {
     let q = tpq as i64;
     let first = if offset < 0 { 1 } else { 0 };
     let beats: Vec<f64> = (first..=(last as i64 - offset).max(0) / q).map(|k| map.seconds((offset + k * q) as u64)).collect();
+    let (num, denom_pow) = time_sig.unwrap_or((4, 2));
+    let bar_ticks = ((num.max(1) as f64 * 4.0 / 2f64.powi(denom_pow.min(6) as i32)) * tpq).round().max(1.0) as i64;
+    let downbeats: Vec<f64> = (0..)
+        .map(|m: i64| offset + m * bar_ticks)
+        .skip_while(|t| *t < 0)
+        .take_while(|t| *t <= last as i64)
+        .map(|t| map.seconds(t as u64))
+        .collect();
     let mut onsets: Vec<f64> = Vec::new();
     for &n in &notes {
         let t = map.seconds(n);
@@ -90,7 +105,7 @@ pub fn midi_truth(bytes: &[u8], merge_s: f64) -> Result<MidiTruth> {
             tempi.push((t, bpm));
         }
     }
-    Ok(MidiTruth { beats, onsets, tempi, grid_offset_ticks: offset })
+    Ok(MidiTruth { beats, downbeats, onsets, tempi, grid_offset_ticks: offset })
 }
 
 /// Where the notes' sixteenth-note grid sits, in ticks after the file's grid (0 when the

@@ -7,6 +7,7 @@ pub mod analyzer;
 pub mod beat;
 pub mod decode;
 pub mod demo;
+pub mod downbeat;
 pub mod envelope;
 pub mod lfo;
 pub mod midi_truth;

@@ -148,6 +148,11 @@ impl OnsetDetector {
         self.time_offset_s + self.hop as f64 / self.sample_rate as f64
     }
 
+    /// Log-compressed spectrum of the last processed hop (one value per voting bin).
+    pub fn log_spectrum(&self) -> &[f32] {
+        &self.cur_log
+    }
+
     /// Buffer to fill with the newest `window()` mono samples before [`OnsetDetector::process`].
     pub fn input_mut(&mut self) -> &mut [f32] {
         self.spectrum.input_mut()

@@ -94,6 +94,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
             "cml_c": c.cml_c,
             "cml_t": c.cml_t,
             "aml_t": c.aml_t,
+            "downbeat_f": score::beat_f(&t.downbeats, &song.downbeats),
             "onset_f": o.f_measure,
             "onset_precision": o.precision,
             "onset_recall": o.recall,
@@ -111,10 +112,11 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
             "confidence": song.confidence,
             "latency_s": raybeat::audio::Analyzer::new(song.sample_rate, song.channels, cfg.clone())?.latency_s(),
             "beats": song.beats,
+            "downbeats": song.downbeats,
             "onsets": song.onsets,
         });
         if let (Some(t), Some(sc)) = (&truth, &scores) {
-            v["truth"] = serde_json::json!({ "beats": t.beats, "onsets": t.onsets, "tempi": t.tempi });
+            v["truth"] = serde_json::json!({ "beats": t.beats, "downbeats": t.downbeats, "onsets": t.onsets, "tempi": t.tempi });
             v["scores"] = sc.clone();
         }
         // A closed pipe (`| head`) is not an error worth a panic.
