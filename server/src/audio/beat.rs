@@ -147,11 +147,8 @@ impl BeatTracker {
         // Circular [1 2 1] smoothing: the candidates wrap around one period.
         self.smoothed.clear();
         // Where the followed grid puts the latest beat, as a candidate index (fractional).
-        let grid_q = self.last_beat.map(|lb| {
-            let t_newest = self.time_of(newest);
-            let back = (t_newest - lb).rem_euclid(p * self.hop_s) / self.hop_s;
-            back
-        });
+        let t_newest = self.time_of(newest);
+        let grid_q = self.last_beat.map(|lb| (t_newest - lb).rem_euclid(p * self.hop_s) / self.hop_s);
         let (c, w) = (self.cfg.continuity as f64, self.cfg.continuity_width as f64);
         for q in 0..cands {
             let a = self.scores[(q + cands - 1) % cands];
