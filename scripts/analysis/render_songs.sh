@@ -24,7 +24,9 @@ render_one() {
 export -f render_one
 export TRIM_MIDI="$root/scripts/analysis/trim_midi.py"
 ls /usr/share/planetblupi/music/*.mid | xargs -P "$(nproc)" -I{} bash -c 'render_one "$@"' _ {} "$out" "$sf" "$seconds"
-amen="$out/npm/node_modules/supersonic-scsynth-samples/samples/loop_amen.flac"
+# the root package.json already installs the samples (npm ci); fetch them here only without it
+amen="$root/node_modules/supersonic-scsynth-samples/samples/loop_amen.flac"
+[ -f "$amen" ] || amen="$out/npm/node_modules/supersonic-scsynth-samples/samples/loop_amen.flac"
 if [ ! -f "$amen" ]; then
   mkdir -p "$out/npm"
   (cd "$out/npm" && { [ -f package.json ] || npm init -y >/dev/null; } && npm install --no-audit --no-fund supersonic-scsynth-samples >/dev/null)
