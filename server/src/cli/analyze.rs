@@ -133,11 +133,18 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
         println!("  frames       {} at {} fps", song.frames.len(), cfg.fps);
         println!("  tempo        {:.1} BPM (confidence {:.2}){}", song.tempo_bpm, song.confidence,
             if cfg.lock_bpm.is_some() { " locked" } else { "" });
-        println!("  beats        {}", song.beats.len());
+        println!("  beats        {} ({} at a bar start)", song.beats.len(), song.downbeats.len());
         println!("  onsets       {}", song.onsets.len());
         if let Some(sc) = &scores {
             let g = |k: &str| sc[k].as_f64().unwrap_or(0.0);
-            println!("  vs MIDI      beat F {:.3}, CMLt {:.3}, onset F {:.3}", g("beat_f"), g("cml_t"), g("onset_f"));
+            println!(
+                "  vs MIDI      beat F {:.3}, CMLt {:.3}, AMLt {:.3}, downbeat F {:.3}, onset F {:.3}",
+                g("beat_f"),
+                g("cml_t"),
+                g("aml_t"),
+                g("downbeat_f"),
+                g("onset_f")
+            );
         }
     }
     Ok(())
