@@ -264,12 +264,68 @@ impl Analyzer {
                 self.carry.clear();
             }
         }
-        let mut chunks = rest.chunks_exact(ch);
-        for f in &mut chunks {
-            self.sample_frame(f, &mut out);
+        let whole = rest.len() / ch;
+        let (body, tail) = rest.split_at(whole * ch);
+        // Runs of samples up to the next onset hop or frame boundary go through one tight
+        // loop; the boundaries are handled exactly where the per-sample path handled them
+        // (hop first when both fall on the same sample), so the frames are the same for any
+        // chunking of the input.
+        let mut i = 0;
+        while i < whole {
+            let until = (self.next_hop_end.min(self.next_frame_end) - self.total) as usize;
+            debug_assert!(until > 0, "a boundary at the current sample was not handled");
+            let n = until.min(whole - i);
+            self.mix_run(&body[i * ch..(i + n) * ch]);
+            i += n;
+            self.boundaries(&mut out);
         }
-        self.carry.extend_from_slice(chunks.remainder());
+        self.carry.extend_from_slice(tail);
         out
+    }
+
+    /// Mixes, sanitises and stores a run of whole sample frames that crosses no boundary.
+    fn mix_run(&mut self, run: &[f32]) {
+        let mask = self.ring.len() - 1;
+        // the same additions in the same order as one sample at a time
+        let [mut s0, mut s1] = self.acc.sum_sq;
+        let mut store = |a: &mut Self, l: f32, r: f32, mono: f32| {
+            a.ring[(a.total as usize) & mask] = mono;
+            a.total += 1;
+            s0 += (l as f64) * (l as f64);
+            s1 += (r as f64) * (r as f64);
+            a.acc.wave.push(mono);
+        };
+        match self.channels {
+            1 => {
+                for &x in run {
+                    let m = self.clean(x);
+                    store(self, m, m, m);
+                }
+            }
+            2 => {
+                for f in run.chunks_exact(2) {
+                    let (l, r) = (self.clean(f[0]), self.clean(f[1]));
+                    store(self, l, r, (l + r) * 0.5);
+                }
+            }
+            ch => {
+                for f in run.chunks_exact(ch as usize) {
+                    let (l, r, mono) = self.mix(f);
+                    store(self, l, r, mono);
+                }
+            }
+        }
+        self.acc.sum_sq = [s0, s1];
+    }
+
+    /// Runs the onset hop and emits the frame whose boundary the stream has just reached.
+    fn boundaries(&mut self, out: &mut Vec<ParamFrame>) {
+        if self.total == self.next_hop_end {
+            self.onset_hop();
+        }
+        if self.total == self.next_frame_end {
+            out.push(self.emit_frame());
+        }
     }
 
     /// Ends the stream: completes the current partial frame with silence and returns it
@@ -299,36 +355,25 @@ impl Analyzer {
         }
     }
 
-    fn sample_frame(&mut self, f: &[f32], out: &mut Vec<ParamFrame>) {
-        let (l, r, mono) = if f.len() == 1 {
-            let m = self.clean(f[0]);
-            (m, m, m)
-        } else {
-            let mut sum = 0.0f32;
-            let (mut l, mut r) = (0.0, 0.0);
-            for (i, &x) in f.iter().enumerate() {
-                let x = self.clean(x);
-                if i == 0 {
-                    l = x;
-                } else if i == 1 {
-                    r = x;
-                }
-                sum += x;
+    /// Left, right and mono mix of one sample frame of any channel count, sanitised.
+    fn mix(&mut self, f: &[f32]) -> (f32, f32, f32) {
+        let mut sum = 0.0f32;
+        let (mut l, mut r) = (0.0, 0.0);
+        for (i, &x) in f.iter().enumerate() {
+            let x = self.clean(x);
+            if i == 0 {
+                l = x;
+            } else if i == 1 {
+                r = x;
             }
-            (l, r, sum * self.inv_channels)
-        };
-        let mask = self.ring.len() - 1;
-        self.ring[(self.total as usize) & mask] = mono;
-        self.total += 1;
-        self.acc.sum_sq[0] += (l as f64) * (l as f64);
-        self.acc.sum_sq[1] += (r as f64) * (r as f64);
-        self.acc.wave.push(mono);
-        if self.total == self.next_hop_end {
-            self.onset_hop();
+            sum += x;
         }
-        if self.total == self.next_frame_end {
-            out.push(self.emit_frame());
-        }
+        (l, r, sum * self.inv_channels)
+    }
+
+    fn sample_frame(&mut self, f: &[f32], out: &mut Vec<ParamFrame>) {
+        self.mix_run(f);
+        self.boundaries(out);
     }
 
     /// Copies the newest `dst.len()` mono samples (oldest first) out of the ring.

@@ -163,7 +163,8 @@ impl OnsetDetector {
         let gain = self.cfg.log_gain;
         let mags = self.spectrum.compute();
         for (c, &(a, b)) in self.cur_log.iter_mut().zip(self.bands.iter()) {
-            let m = mags[a..b].iter().sum::<f32>() / (b - a) as f32;
+            // one-bin bands (all of them by default) skip the sum and the divide: same value
+            let m = if b == a + 1 { mags[a] } else { mags[a..b].iter().sum::<f32>() / (b - a) as f32 };
             *c = (1.0 + gain * m).ln();
         }
         // Difference against the spectrum two hops back, max-filtered over 3 bins (as in
@@ -172,12 +173,22 @@ impl OnsetDetector {
         let reference = &self.prev_log[(self.hops % 2) as usize];
         let n = self.cur_log.len();
         let mut flux = 0.0f32;
-        for k in 0..n {
-            let r = reference[k].max(reference[k.saturating_sub(1)]).max(reference[(k + 1).min(n - 1)]);
-            let d = self.cur_log[k] - r;
+        // reference max-filtered over k-1..=k+1 (edges clamp); the same order of max and
+        // of the additions as a plain loop over k, without its bounds checks
+        let mut add = |k_ref: f32, left: f32, right: f32, cur: f32| {
+            let d = cur - k_ref.max(left).max(right);
             if d > 0.0 {
                 flux += d;
             }
+        };
+        if n == 1 {
+            add(reference[0], reference[0], reference[0], self.cur_log[0]);
+        } else if n > 1 {
+            add(reference[0], reference[0], reference[1], self.cur_log[0]);
+            for (w, &cur) in reference.windows(3).zip(&self.cur_log[1..n - 1]) {
+                add(w[1], w[0], w[2], cur);
+            }
+            add(reference[n - 1], reference[n - 2], reference[n - 1], self.cur_log[n - 1]);
         }
         // The current spectrum replaces the older of the two stored ones.
         let slot = (self.hops % 2) as usize;
