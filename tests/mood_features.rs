@@ -4,8 +4,8 @@
 
 use raybeat::mood::affect::{energy, valence};
 use raybeat::mood::analyze_mono;
-use raybeat::mood::features::{summarize, Features};
-use raybeat::mood::song::frames_of;
+use raybeat::mood::features::Features;
+use raybeat::mood::song::features_of;
 
 const SR: u32 = 22050;
 
@@ -34,8 +34,7 @@ fn notes(seq: &[&[f32]], dur: f32, amp: f32) -> Vec<f32> {
 }
 
 fn features(x: &[f32]) -> Features {
-    let (frames, fr) = frames_of(x, SR);
-    summarize(&frames, fr)
+    features_of(x, SR).expect("features")
 }
 
 /// I-IV-V-I cadences in C major (C4 E4 G4 / F3 A3 C4 / G3 B3 D4), repeated.
@@ -136,4 +135,29 @@ fn a_song_analysis_has_a_timeline_of_ten_second_sections() {
 fn too_short_or_too_coarse_audio_is_a_bad_input_error() {
     assert!(analyze_mono(&vec![0.0; 1000], SR).unwrap_err().is_bad_input());
     assert!(analyze_mono(&vec![0.0; 100_000], 4000).unwrap_err().is_bad_input());
+}
+
+/// Regression for the mood tempo's octave error: the window autocorrelation read the demo
+/// song (120 then 140 BPM, kick every two beats) at 60 and 70 BPM, which lowered its valence.
+/// Every timeline section that lies inside one tempo section of the demo must read that tempo.
+#[test]
+fn the_demo_timeline_reads_the_demo_tempo_in_every_section() {
+    let demo = raybeat::audio::demo_song();
+    let m = raybeat::mood::analyze_song(&demo.audio).expect("mood of the demo");
+    let segs = &demo.tempo_segments;
+    let mut checked = 0;
+    for s in &m.timeline {
+        // The tempo section holding the section's start, and the start of the next one.
+        let i = segs.iter().rposition(|g| g.0 <= s.start_s as f64 + 1e-6).expect("a tempo section");
+        let next = segs.get(i + 1).map_or(f64::INFINITY, |g| g.0);
+        // The tracker needs a few seconds to follow a change: skip sections that start
+        // less than 4 s after one, and sections a change falls inside.
+        if (s.end_s as f64) > next || (i > 0 && (s.start_s as f64) < segs[i].0 + 4.0) {
+            continue;
+        }
+        let want = segs[i].1;
+        assert!((s.tempo_bpm / want - 1.0).abs() < 0.02, "section {:.0}-{:.0} s read {} BPM, demo plays {want}", s.start_s, s.end_s, s.tempo_bpm);
+        checked += 1;
+    }
+    assert!(checked >= 4, "only {checked} sections checked");
 }

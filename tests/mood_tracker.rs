@@ -165,12 +165,22 @@ fn a_new_passage_changes_the_visuals_the_frames_carry() {
 fn the_tracker_memory_stays_bounded_to_one_window() {
     let sr = 16000;
     let mut t = MoodTracker::new(sr);
-    for _ in 0..30 {
+    let mut frame = ParamFrame::default();
+    for i in 0..30 {
+        // 60 Analyzer frames a second hand over their tempo, as the pipeline does.
+        for k in 0..120 {
+            frame.time = (i * 120 + k) as f64 / 60.0;
+            frame.beat.bpm = 100.0;
+            frame.beat.confidence = 0.5;
+            t.observe(&frame);
+        }
         t.push(&tone(220.0, 0.3, 2.0, sr));
     }
     assert!((t.time() - 60.0).abs() < 0.1);
     assert_eq!(t.window_len(), t.window_capacity());
     assert!(t.window_capacity() <= (10.5 * sr as f32 / 512.0) as usize);
+    assert!(t.tempo_len() <= 10 * 60 + 1, "{} tempo readings held", t.tempo_len());
+    assert!(t.tempo_len() >= 10 * 60 - 1, "{} tempo readings held", t.tempo_len());
 }
 
 #[test]

@@ -8,6 +8,7 @@
 use crate::audio::analyzer::{Analyzer, AnalyzerConfig, SongAnalysis};
 use crate::audio::decode::DecodedAudio;
 use crate::frame::ParamFrame;
+use crate::mood::beat_tempo::TempoReading;
 use crate::mood::MoodTracker;
 
 /// Streaming analysis for one input (a song played back or the page's microphone).
@@ -15,31 +16,58 @@ pub struct LivePipeline {
     analyzer: Analyzer,
     mood: MoodTracker,
     channels: usize,
-    mono: Vec<f32>,
+    sample_rate: u32,
+    fps: f32,
+    /// Interleaved samples of an incomplete sample frame, kept for the next push.
+    carry: Vec<f32>,
+    /// Mono samples not yet given to the mood tracker (less than one frame's worth).
+    pending: Vec<f32>,
+    frames_done: u64,
+    mono_fed: u64,
 }
 
 impl LivePipeline {
     pub fn new(sample_rate: u32, channels: u16, cfg: AnalyzerConfig) -> crate::Result<Self> {
+        let fps = cfg.fps;
         Ok(LivePipeline {
             analyzer: Analyzer::new(sample_rate, channels, cfg)?,
             mood: MoodTracker::new(sample_rate),
             channels: channels.max(1) as usize,
-            mono: Vec::new(),
+            sample_rate,
+            fps,
+            carry: Vec::new(),
+            pending: Vec::new(),
+            frames_done: 0,
+            mono_fed: 0,
         })
     }
 
-    /// Pushes interleaved samples; returns the frames completed by them, mood applied.
+    /// Pushes interleaved samples (any chunk size); returns the frames completed by them,
+    /// mood applied. The tracker is stepped frame by frame exactly as [`analyze_song`] steps
+    /// it (each frame's tempo, then the audio up to the frame's end, then the mood read), so
+    /// live and offline frames are identical for any chunking.
     pub fn push(&mut self, interleaved: &[f32]) -> Vec<ParamFrame> {
         let mut frames = self.analyzer.push(interleaved);
-        self.mono.clear();
-        self.mono.extend(interleaved.chunks(self.channels).map(|c| {
-            let s = c.iter().sum::<f32>() / self.channels as f32;
+        let (c, inv) = (self.channels, 1.0 / self.channels as f32);
+        self.carry.extend_from_slice(interleaved);
+        let whole = self.carry.len() / c * c;
+        self.pending.extend(self.carry[..whole].chunks_exact(c).map(|f| {
+            let s = f.iter().sum::<f32>() * inv;
             if s.is_finite() { s } else { 0.0 }
         }));
-        self.mood.push(&self.mono);
+        self.carry.drain(..whole);
+        let mut used = 0usize;
         for f in &mut frames {
+            self.frames_done += 1;
+            let end = frame_end(self.frames_done, self.sample_rate, self.fps);
+            let take = (end.saturating_sub(self.mono_fed) as usize).min(self.pending.len() - used);
+            self.mood.observe(f);
+            self.mood.push(&self.pending[used..used + take]);
+            used += take;
+            self.mono_fed += take as u64;
             self.mood.apply(f);
         }
+        self.pending.drain(..used);
         frames
     }
 
@@ -66,17 +94,22 @@ impl SongData {
     }
 }
 
+/// Sample count at the end of frame `k` (1-based), the Analyzer's own frame boundary.
+fn frame_end(k: u64, sample_rate: u32, fps: f32) -> u64 {
+    (k as f64 * sample_rate as f64 / fps as f64).floor() as u64
+}
+
 /// Offline analysis of a decoded song: the analyzer, then the mood tracker over the same
 /// samples in frame-sized steps, so each frame's mood only depends on audio before it.
 pub fn analyze_song(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> crate::Result<SongData> {
     let mut analysis = crate::audio::analyzer::analyze(audio, cfg, &mut |p| progress(p * 0.8))?;
     let mono = audio.mono();
     let mut tracker = MoodTracker::new(audio.sample_rate);
-    let hop = audio.sample_rate as f64 / cfg.fps as f64;
     let mut fed = 0usize;
     let n = analysis.frames.len().max(1);
     for (k, f) in analysis.frames.iter_mut().enumerate() {
-        let end = (((k + 1) as f64 * hop).round() as usize).min(mono.len());
+        let end = (frame_end(k as u64 + 1, audio.sample_rate, cfg.fps) as usize).min(mono.len());
+        tracker.observe(f);
         if end > fed {
             tracker.push(&mono[fed..end]);
             fed = end;
@@ -86,7 +119,9 @@ pub fn analyze_song(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut d
             progress(0.8 + 0.15 * k as f32 / n as f32);
         }
     }
-    let mood = crate::mood::analyze_song(audio).ok();
+    let tempo: Vec<TempoReading> = analysis.frames.iter().map(TempoReading::of).collect();
+    let model = &crate::mood::model::ModelFile::shipped().weights;
+    let mood = crate::mood::song::analyze_with_tempo(&mono, audio.sample_rate, model, &tempo, cfg.fps).ok();
     progress(1.0);
     Ok(SongData { analysis, mood })
 }

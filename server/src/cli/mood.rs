@@ -145,8 +145,8 @@ pub fn print_song(m: &SongMood) {
     println!("timeline");
     for s in &m.timeline {
         println!(
-            "  {:6.1}-{:6.1} s  {:5}  energy {:.2}  valence {:.2}  {}  config {}",
-            s.start_s, s.end_s, s.label, s.energy, s.valence, s.key, s.config_id
+            "  {:6.1}-{:6.1} s  {:5}  energy {:.2}  valence {:.2}  {:3.0} BPM  {}  config {}",
+            s.start_s, s.end_s, s.label, s.energy, s.valence, s.tempo_bpm, s.key, s.config_id
         );
     }
 }

@@ -4,8 +4,7 @@
 
 use super::affect::{energy, valence};
 use super::features::Features;
-use super::song::frames_of;
-use super::features::summarize;
+use super::song::features_of;
 use crate::{Error, Result};
 use std::path::Path;
 
@@ -102,8 +101,7 @@ pub fn features_table(renders: &Path, root: &Path, mut progress: impl FnMut(usiz
     for (i, (line, row)) in t.rows.iter().enumerate() {
         let path = root.join(t.field(row, *line, file)?);
         let mono = read_raw_s16_stereo(&path)?;
-        let (frames, fr) = frames_of(&mono, RENDER_SAMPLE_RATE);
-        let f = summarize(&frames, fr);
+        let f = features_of(&mono, RENDER_SAMPLE_RATE)?;
         let get = |c| t.field(row, *line, c);
         out.push_str(&feature_row(get(piece)?, get(split)?, get(label)?, get(key)?, get(known)?, get(bpm)?, &f));
         out.push('\n');

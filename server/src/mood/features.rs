@@ -3,7 +3,6 @@
 
 use super::frames::FrameFeatures;
 use super::key::{estimate_key_with, KeyEstimate, KeyMethod};
-pub use super::tempo::tempo;
 use serde::{Deserialize, Serialize};
 
 /// Frames below this level (dBFS) are silence: left out of dynamic range and averages.
@@ -26,9 +25,10 @@ pub struct Features {
     pub rolloff_hz: f32,
     /// Mean onset strength (rectified log-magnitude flux per frame).
     pub flux: f32,
-    /// Tempo from the autocorrelation of the onset strength, BPM (range in `tempo::TempoMethod::SHIPPED`).
+    /// Tempo, BPM, as the caller measured it (the Analyzer's beat tracker, see
+    /// [`super::beat_tempo`]).
     pub tempo_bpm: f32,
-    /// Height of the tempo peak, autocorrelation normalised by lag 0, 0..1.
+    /// Confidence of that tempo, 0..1.
     pub tempo_confidence: f32,
     /// Mean attack sharpness (see `FrameFeatures::attack`), 0..~1.
     pub percussiveness: f32,
@@ -72,8 +72,9 @@ pub fn onset_frames(flux: &[f32], frame_rate: f32) -> Vec<usize> {
     out
 }
 
-/// Summarise frames (at `frame_rate` frames per second) into features.
-pub fn summarize(frames: &[FrameFeatures], frame_rate: f32) -> Features {
+/// Summarise frames (at `frame_rate` frames per second) into features; `tempo` is (BPM,
+/// confidence) of the same stretch, from [`super::beat_tempo::window_tempo`].
+pub fn summarize(frames: &[FrameFeatures], frame_rate: f32, tempo: (f32, f32)) -> Features {
     let n = frames.len();
     let seconds = n as f32 / frame_rate.max(1e-6);
     let mean_power = frames.iter().map(|f| f.power as f64).sum::<f64>() / n.max(1) as f64;
@@ -91,7 +92,7 @@ pub fn summarize(frames: &[FrameFeatures], frame_rate: f32) -> Features {
 
     let flux: Vec<f32> = frames.iter().map(|f| f.flux).collect();
     let onsets = onset_frames(&flux, frame_rate);
-    let (tempo_bpm, tempo_confidence) = tempo(&flux, frame_rate);
+    let (tempo_bpm, tempo_confidence) = tempo;
     let mean = |v: &dyn Fn(&FrameFeatures) -> f32| frames.iter().map(v).sum::<f32>() / n.max(1) as f32;
 
     let method = KeyMethod::SHIPPED;
@@ -117,13 +118,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_click_track_gives_its_tempo_and_onset_rate() {
+    fn a_click_track_gives_its_onset_rate() {
         // Synthetic onset strength: one spike every 0.5 s (120 BPM) at 100 frames/s.
         let fr = 100.0;
         let flux: Vec<f32> = (0..1000).map(|i| if i % 50 == 0 { 10.0 } else { 0.1 }).collect();
-        let (bpm, conf) = tempo(&flux, fr);
-        assert!((bpm - 120.0).abs() < 2.5, "bpm {bpm}");
-        assert!(conf > 0.8, "confidence {conf}");
         assert_eq!(onset_frames(&flux, fr).len(), 20);
     }
 
@@ -133,11 +131,11 @@ mod tests {
             FrameFeatures { power: 0.0, centroid_hz: 0.0, rolloff_hz: 0.0, flux: 0.0, attack: 0.0, chroma: Some([0.0; 12]) };
             500
         ];
-        let f = summarize(&frames, 86.0);
+        let f = summarize(&frames, 86.0, (120.0, 0.0));
         assert_eq!(f.loudness_db, -100.0);
         assert_eq!(f.onset_rate, 0.0);
         assert!(f.key.is_none());
         assert_eq!(f.dynamic_range_db, 0.0);
-        assert!(summarize(&[], 86.0).loudness_db.is_finite());
+        assert!(summarize(&[], 86.0, (120.0, 0.0)).loudness_db.is_finite());
     }
 }

@@ -5,7 +5,8 @@
 //! * [`frames`]    streaming per-hop spectral features and chroma
 //! * [`features`]  window / song summaries (loudness, onsets, tempo, key, ...)
 //! * [`key`]       key profiles and chroma summing, MIREX key score
-//! * [`tempo`]     tempo from the onset-strength autocorrelation
+//! * [`beat_tempo`] the tempo the features use: the Analyzer's beat tracker over a window
+//! * [`tempo`]     the window autocorrelation tempo it replaced (kept for `mood variants`)
 //! * [`affect`]    energy and valence formulas
 //! * [`mlp`], [`baselines`], [`dataset`], [`model`], [`eval`]  classifier, data and scoring
 //! * [`configs`], [`selector`], [`tracker`]  the visual configurations and the live tracker
@@ -14,6 +15,7 @@
 
 pub mod affect;
 pub mod baselines;
+pub mod beat_tempo;
 pub mod configs;
 pub mod corpus;
 pub mod dataset;

@@ -1,6 +1,7 @@
 //! Offline mood of a whole song, with a per-section timeline.
 
 use super::affect::{energy, valence};
+use super::beat_tempo::{slice, song_readings, window_tempo, TempoReading};
 use super::configs::config_id;
 use super::features::{summarize, Features};
 use super::frames::{FrameExtractor, FrameFeatures};
@@ -68,8 +69,22 @@ pub fn frames_of(mono: &[f32], sample_rate: u32) -> (Vec<FrameFeatures>, f32) {
     (frames, fx.frame_rate())
 }
 
+/// Features of a whole mono signal: its frame features summarised, with the tempo the
+/// Analyzer's beat tracker reads.
+pub fn features_of(mono: &[f32], sample_rate: u32) -> Result<Features> {
+    let (frames, fr) = frames_of(mono, sample_rate);
+    let (tempo, _) = song_readings(mono, sample_rate)?;
+    Ok(summarize(&frames, fr, window_tempo(&tempo)))
+}
+
 /// Mood of a mono signal with the given model.
 pub fn analyze_mono_with(mono: &[f32], sample_rate: u32, model: &Mlp) -> Result<SongMood> {
+    check_input(mono, sample_rate)?;
+    let (tempo, fps) = song_readings(mono, sample_rate)?;
+    analyze_with_tempo(mono, sample_rate, model, &tempo, fps)
+}
+
+fn check_input(mono: &[f32], sample_rate: u32) -> Result<()> {
     if sample_rate < 8000 {
         return Err(Error::bad_input("audio", format!("sample rate {sample_rate} Hz is below the 8000 Hz mood analysis needs")));
     }
@@ -77,8 +92,15 @@ pub fn analyze_mono_with(mono: &[f32], sample_rate: u32, model: &Mlp) -> Result<
     if mono.len() < min {
         return Err(Error::bad_input("audio", format!("{:.2} s of audio is too short for mood analysis (need at least 2 s)", mono.len() as f32 / sample_rate as f32)));
     }
+    Ok(())
+}
+
+/// Mood of a mono signal whose Analyzer frames were already computed (their tempo readings
+/// at `tempo_fps` frames per second), so a song is not tracked twice.
+pub fn analyze_with_tempo(mono: &[f32], sample_rate: u32, model: &Mlp, tempo: &[TempoReading], tempo_fps: f32) -> Result<SongMood> {
+    check_input(mono, sample_rate)?;
     let (frames, fr) = frames_of(mono, sample_rate);
-    let song = summarize(&frames, fr);
+    let song = summarize(&frames, fr, window_tempo(tempo));
     let whole = section(&song, model, 0.0, song.seconds);
     let per = (SECTION_S * fr).round() as usize;
     let mut timeline = Vec::new();
@@ -88,7 +110,9 @@ pub fn analyze_mono_with(mono: &[f32], sample_rate: u32, model: &Mlp) -> Result<
             break;
         }
         let start = i as f32 * SECTION_S;
-        timeline.push(section(&summarize(chunk, fr), model, start, start + chunk.len() as f32 / fr));
+        let end = start + chunk.len() as f32 / fr;
+        let t = window_tempo(slice(tempo, tempo_fps, start, end));
+        timeline.push(section(&summarize(chunk, fr, t), model, start, end));
     }
     Ok(SongMood {
         label: whole.label,

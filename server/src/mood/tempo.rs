@@ -10,8 +10,9 @@
 //! of milliseconds widens every peak to a few frames, so an integer lag always sits near the
 //! top; a parabola through the best lag and its neighbours then gives the fractional period.
 
-/// How the tempo is searched. [`TempoMethod::SHIPPED`] is the one the features use; the
-/// others exist so `raybeat mood variants` can compare them on the training pieces.
+/// How the tempo is searched. The features used [`TempoMethod::SMOOTHED`] until the
+/// Analyzer's beat tracker replaced it ([`super::beat_tempo`]); all of them stay so
+/// `raybeat mood variants` can compare them on the training pieces.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TempoMethod {
     pub min_bpm: f32,
@@ -35,8 +36,8 @@ impl TempoMethod {
     pub const INTEGER_LAGS: TempoMethod =
         TempoMethod { min_bpm: 60.0, max_bpm: 180.0, prior_bpm: 120.0, prior_octaves: 1.0, smooth_s: 0.0, interpolate: false, double_lag: false };
 
-    /// What the features use (chosen on the training pieces, see docs/mood.md).
-    pub const SHIPPED: TempoMethod =
+    /// What the features used before [`super::beat_tempo`] (chosen on the training pieces).
+    pub const SMOOTHED: TempoMethod =
         TempoMethod { min_bpm: 60.0, max_bpm: 180.0, prior_bpm: 120.0, prior_octaves: 1.0, smooth_s: 0.02, interpolate: true, double_lag: false };
 }
 
@@ -64,9 +65,9 @@ fn smooth(x: &[f32], sigma: f32) -> Vec<f32> {
 }
 
 /// Tempo (BPM) and confidence (autocorrelation at the beat period over lag 0, 0..1) with
-/// the shipped method. Too little signal gives the prior's tempo with confidence 0.
+/// [`TempoMethod::SMOOTHED`]. Too little signal gives the prior's tempo with confidence 0.
 pub fn tempo(flux: &[f32], frame_rate: f32) -> (f32, f32) {
-    tempo_with(flux, frame_rate, &TempoMethod::SHIPPED)
+    tempo_with(flux, frame_rate, &TempoMethod::SMOOTHED)
 }
 
 /// Tempo and confidence with a given method.

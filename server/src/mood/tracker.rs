@@ -1,10 +1,13 @@
 //! Live mood: push mono samples, read the mood and the blended visual configuration.
 //!
 //! Every `EVAL_HOP_S` seconds of pushed audio the last `WINDOW_S` seconds of frame
-//! features are summarised, turned into energy and valence, and classified. Memory is
-//! bounded: the tracker keeps only one window of frame features (not samples).
+//! features are summarised, turned into energy and valence, and classified. The tempo of
+//! the window comes from the Analyzer frames the pipeline hands over ([`MoodTracker::observe`]).
+//! Memory is bounded: the tracker keeps only one window of frame features and of tempo
+//! readings (not samples).
 
 use super::affect::{energy, valence};
+use super::beat_tempo::{window_tempo, TempoReading};
 use super::features::summarize;
 use super::frames::{FrameExtractor, FrameFeatures};
 use super::configs::config_class;
@@ -34,6 +37,8 @@ pub struct MoodTracker {
     model: Mlp,
     window: VecDeque<FrameFeatures>,
     window_frames: usize,
+    /// Tempo of the Analyzer frames of the last `WINDOW_S` seconds.
+    tempo: VecDeque<(f64, TempoReading)>,
     eval_frames: usize,
     frames_since_eval: usize,
     frames_total: u64,
@@ -56,6 +61,7 @@ impl MoodTracker {
             extractor,
             model,
             window: VecDeque::new(),
+            tempo: VecDeque::new(),
             frames_since_eval: 0,
             frames_total: 0,
             latest: None,
@@ -86,6 +92,20 @@ impl MoodTracker {
         &self.selector
     }
 
+    /// Tempo readings held (bounded by one window of Analyzer frames).
+    pub fn tempo_len(&self) -> usize {
+        self.tempo.len()
+    }
+
+    /// Hand over an Analyzer frame (its time and tempo), before the audio it closes is
+    /// pushed. Without any, a window reads the fallback tempo with confidence 0.
+    pub fn observe(&mut self, frame: &ParamFrame) {
+        self.tempo.push_back((frame.time, TempoReading::of(frame)));
+        while self.tempo.front().is_some_and(|(t, _)| *t < frame.time - WINDOW_S as f64) {
+            self.tempo.pop_front();
+        }
+    }
+
     /// Feed mono samples (any chunk size).
     pub fn push(&mut self, mono: &[f32]) {
         let mut new_frames = Vec::new();
@@ -107,7 +127,8 @@ impl MoodTracker {
 
     fn evaluate(&mut self) {
         let frames: Vec<FrameFeatures> = self.window.iter().copied().collect();
-        let feats = summarize(&frames, self.extractor.frame_rate());
+        let tempo = window_tempo(self.tempo.iter().map(|(_, r)| r));
+        let feats = summarize(&frames, self.extractor.frame_rate(), tempo);
         let (e, v) = (energy(&feats), valence(&feats));
         let probs = self.model.probs([e, v]);
         let time = self.time();

@@ -5,6 +5,7 @@
 
 use super::corpus::{read_raw_s16_stereo, Table, RENDER_SAMPLE_RATE};
 use super::key::{estimate_key_by, mirex_score, Key, KeyMethod, Mode, Profiles};
+use super::beat_tempo::{song_readings, window_tempo};
 use super::song::frames_of;
 use super::tempo::{tempo_with, TempoMethod};
 use crate::{Error, Result};
@@ -21,6 +22,8 @@ pub struct Rendering {
     pub key_ref: Option<Key>,
     pub flux: Vec<f32>,
     pub frame_rate: f32,
+    /// Tempo the shipped features use: the Analyzer's beat tracker over the rendering.
+    pub analyzer_bpm: f32,
     pub chromas: Vec<[f32; 12]>,
 }
 
@@ -47,6 +50,7 @@ pub fn load_training(renders: &Path, root: &Path, mut progress: impl FnMut(usize
             key_ref,
             flux: frames.iter().map(|f| f.flux).collect(),
             frame_rate,
+            analyzer_bpm: window_tempo(&song_readings(&mono, RENDER_SAMPLE_RATE)?.0).0,
             chromas: frames.iter().filter_map(|f| f.chroma).collect(),
         });
         progress(i + 1, train.len());
@@ -96,10 +100,15 @@ pub fn tempo_table(data: &[Rendering]) -> String {
     let sad = data.iter().filter(|r| r.label == "sad").count();
     let _ = writeln!(s, "| tempo method | within 4% (of {}) | sad within 4% (of {sad}) | double | half |", data.len());
     let _ = writeln!(s, "|---|---:|---:|---:|---:|");
-    for (name, m) in tempo_variants() {
+    let mut rows: Vec<(&str, Box<dyn Fn(&Rendering) -> f32>)> = tempo_variants()
+        .into_iter()
+        .map(|(name, m)| (name, Box::new(move |r: &Rendering| tempo_with(&r.flux, r.frame_rate, &m).0) as Box<dyn Fn(&Rendering) -> f32>))
+        .collect();
+    rows.push(("Analyzer beat tracker, median of its frames (shipped)", Box::new(|r: &Rendering| r.analyzer_bpm)));
+    for (name, read) in rows {
         let (mut ok, mut ok_sad, mut double, mut half) = (0, 0, 0, 0);
         for r in data {
-            let (bpm, _) = tempo_with(&r.flux, r.frame_rate, &m);
+            let bpm = read(r);
             if within(bpm, r.bpm_ref, 0.04) {
                 ok += 1;
                 ok_sad += usize::from(r.label == "sad");
@@ -221,6 +230,7 @@ mod tests {
             key_ref: Some(Key { tonic, mode }),
             flux: vec![],
             frame_rate: 86.0,
+            analyzer_bpm: 120.0,
             chromas: vec![chroma],
         }
     }
