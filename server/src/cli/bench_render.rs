@@ -8,8 +8,9 @@ use raybeat::rig::Rig;
 use raybeat::scene::catalog;
 use raybeat::{Error, ParamFrame};
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::PathBuf;
+
+use super::svg_chart::{Chart, Series};
 
 #[derive(Args, Debug)]
 pub struct BenchRenderArgs {
@@ -192,44 +193,24 @@ fn sweep(r: &mut Renderer, scene: &str, w: u32, h: u32, a: &BenchRenderArgs) -> 
     Ok(())
 }
 
-/// A small SVG line chart: mean absolute error (y) against ms per frame (x), one line per
-/// hit threshold, points labelled by max steps.
+/// The error-against-time chart: mean absolute error (y) against ms per frame (x), one line
+/// per hit threshold, points labelled by max steps.
 fn write_chart(path: &PathBuf, scene: &str, w: u32, h: u32, pts: &[(f32, u32, f64, f64)]) -> anyhow::Result<()> {
-    let (cw, ch, m) = (640.0, 400.0, 60.0);
-    let xmax = pts.iter().map(|p| p.2).fold(1.0, f64::max) * 1.05;
-    let ymax = pts.iter().map(|p| p.3).fold(0.1, f64::max) * 1.05;
-    let x = |v: f64| m + v / xmax * (cw - 2.0 * m);
-    let y = |v: f64| ch - m - v / ymax * (ch - 2.0 * m);
-    let mut s = String::new();
-    writeln!(s, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{cw}" height="{ch}" font-family="sans-serif" font-size="11">"#)?;
-    writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#)?;
-    writeln!(s, r#"<text x="{}" y="20" text-anchor="middle" font-size="13">{scene} {w}x{h}: error against frame time (max steps 32..256)</text>"#, cw / 2.0)?;
-    writeln!(s, r#"<line x1="{m}" y1="{}" x2="{}" y2="{}" stroke="black"/>"#, ch - m, cw - m, ch - m)?;
-    writeln!(s, r#"<line x1="{m}" y1="{m}" x2="{m}" y2="{}" stroke="black"/>"#, ch - m)?;
-    writeln!(s, r#"<text x="{}" y="{}" text-anchor="middle">ms per frame</text>"#, cw / 2.0, ch - 20.0)?;
-    writeln!(s, r#"<text x="15" y="{}" transform="rotate(-90 15 {})" text-anchor="middle">mean abs error (1/255)</text>"#, ch / 2.0, ch / 2.0)?;
-    for i in 0..=4 {
-        let xv = xmax * i as f64 / 4.0;
-        let yv = ymax * i as f64 / 4.0;
-        writeln!(s, r#"<text x="{}" y="{}" text-anchor="middle">{xv:.0}</text>"#, x(xv), ch - m + 15.0)?;
-        writeln!(s, r#"<text x="{}" y="{}" text-anchor="end">{yv:.2}</text>"#, m - 5.0, y(yv) + 4.0)?;
-    }
-    let colours = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd"];
     let mut hits: Vec<f32> = pts.iter().map(|p| p.0).collect();
     hits.dedup();
-    for (k, hit) in hits.iter().enumerate() {
-        let c = colours[k % colours.len()];
-        let line: Vec<String> = pts.iter().filter(|p| p.0 == *hit).map(|p| format!("{:.1},{:.1}", x(p.2), y(p.3))).collect();
-        writeln!(s, r#"<polyline fill="none" stroke="{c}" stroke-width="2" points="{}"/>"#, line.join(" "))?;
-        for p in pts.iter().filter(|p| p.0 == *hit) {
-            writeln!(s, r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{c}"/><text x="{:.1}" y="{:.1}" fill="{c}">{}</text>"#, x(p.2), y(p.3), x(p.2) + 4.0, y(p.3) - 4.0, p.1)?;
-        }
-        writeln!(s, r#"<text x="{}" y="{}" fill="{c}">hit {hit} px</text>"#, cw - m - 70.0, m + 15.0 * k as f64)?;
-    }
-    writeln!(s, "</svg>")?;
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    }
-    std::fs::write(path, s).map_err(|e| Error::io(path, e))?;
+    let series = hits
+        .iter()
+        .map(|hit| Series {
+            name: format!("hit {hit} px"),
+            points: pts.iter().filter(|p| p.0 == *hit).map(|p| (p.2, p.3, p.1.to_string())).collect(),
+        })
+        .collect();
+    let chart = Chart {
+        title: format!("{scene} {w}x{h}: error against frame time (max steps 32..256)"),
+        x_label: "ms per frame".into(),
+        y_label: "mean abs error (1/255)".into(),
+        series,
+    };
+    chart.write(path)?;
     Ok(())
 }

@@ -13,6 +13,8 @@ use raybeat::{Error, ParamFrame};
 use std::path::PathBuf;
 use std::time::Instant;
 
+use super::svg_chart::{Chart, Series};
+
 #[derive(Args, Debug)]
 pub struct FpgaArgs {
     #[command(subcommand)]
@@ -172,6 +174,10 @@ pub struct BenchArgs {
     /// Also run yosys for the cell counts of the fidelity table.
     #[arg(long)]
     pub synth: bool,
+    /// Write an SVG chart of the fidelity table: hit-mask disagreement against yosys
+    /// flip-flop bits (with --synth) or against fraction bits, one line per scene.
+    #[arg(long)]
+    pub chart: Option<std::path::PathBuf>,
 }
 
 /// The source design's simulation speed and cycle counts (reference-notes.md).
@@ -222,7 +228,7 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<()> {
     }
     if sections.contains(&"fidelity") {
         let (w, h) = parse_size(&a.fidelity_size)?;
-        bench_fidelity(w, h, a.synth)?;
+        bench_fidelity(w, h, a.synth, a.chart.as_deref())?;
     }
     Ok(())
 }
@@ -274,6 +280,13 @@ fn bench_cores() {
     println!();
 }
 
+/// The number after `key` in a "cells N mul M ff F mem B" line.
+fn field_after(line: &str, key: &str) -> Option<f64> {
+    let mut it = line.split_whitespace();
+    it.position(|w| w == key)?;
+    it.next()?.parse().ok()
+}
+
 fn synth_cells(scene: FpgaScene, frac: u32) -> Option<String> {
     let out = std::process::Command::new("make")
         .args(["-s", "-C"])
@@ -286,16 +299,18 @@ fn synth_cells(scene: FpgaScene, frac: u32) -> Option<String> {
     text.lines().find(|l| l.starts_with("cells")).map(|l| l.to_string())
 }
 
-fn bench_fidelity(w: u32, h: u32, synth: bool) -> anyhow::Result<()> {
+fn bench_fidelity(w: u32, h: u32, synth: bool, chart: Option<&std::path::Path>) -> anyhow::Result<()> {
     use raybeat::fpga::arith::{Arith, Fp};
     use raybeat::fpga::gpu::{fp_regs, march_pixel, Status};
     use raybeat::fpga::reference::Reference;
     println!("## Fidelity against the f32 WGSL reference (lavapipe), {w}x{h}\n");
     println!("hit-mask agreement: pixels where both say hit or both say not-hit; depth error: mean |depth - f32 depth| over pixels both hit.\n");
-    println!("| scene | fraction bits | hit-mask agreement | mean depth error | mean steps | f32 mean steps |{}", if synth { " yosys (1 core): cells / $mul / FF bits / mem bits |" } else { "" });
+    println!("| scene | fraction bits | hit-mask agreement | mean depth error | mean steps | f32 mean steps |{}", if synth { " yosys, 1 core: cells / $mul / $add+$sub / flip-flop bits |" } else { "" });
     println!("|---|---|---|---|---|---|{}", if synth { "---|" } else { "" });
     let reference = Reference::new()?;
+    let mut series = Vec::new();
     for scene in FpgaScene::ALL {
+        let mut points = Vec::new();
         let regs = bench_registers(scene, w, h);
         let want = reference.render(scene, &regs)?;
         let f32_steps = want.iter().map(|p| f64::from(p.iter)).sum::<f64>() / want.len() as f64;
@@ -316,7 +331,20 @@ fn bench_fidelity(w: u32, h: u32, synth: bool) -> anyhow::Result<()> {
                 }
             }
             let n = want.len() as f64;
-            let cells = if synth { format!(" {} |", synth_cells(scene, frac).unwrap_or_else(|| "yosys failed".into())) } else { String::new() };
+            let yosys = if synth { synth_cells(scene, frac) } else { None };
+            let cells = match yosys.as_deref() {
+                _ if !synth => String::new(),
+                None => " yosys failed |".into(),
+                Some(l) => {
+                    let f = |k| field_after(l, k).map_or("?".into(), |v| format!("{v:.0}"));
+                    format!(" {} / {} / {} / {} |", f("cells"), f("mul"), f("addsub"), f("ff"))
+                }
+            };
+            // x: the flip-flop bits yosys counts when asked for, else the fraction width
+            let ff = yosys.as_deref().and_then(|l| field_after(l, "ff"));
+            if !synth || ff.is_some() {
+                points.push((ff.unwrap_or(f64::from(frac)), 100.0 * (1.0 - agree as f64 / want.len() as f64), format!("{frac} bits")));
+            }
             println!(
                 "| {} | {frac} | {:.2}% | {:.5} | {:.2} | {f32_steps:.2} |{cells}",
                 scene.name(),
@@ -325,7 +353,19 @@ fn bench_fidelity(w: u32, h: u32, synth: bool) -> anyhow::Result<()> {
                 steps as f64 / n
             );
         }
+        series.push(Series { name: scene.name().to_string(), points });
     }
     println!();
+    if let Some(path) = chart {
+        let x_label = if synth { "flip-flop bits (yosys, 1 core)" } else { "fraction bits" };
+        let c = Chart {
+            title: format!("FPGA model against f32 WGSL, {w}x{h}: hit-mask disagreement against hardware"),
+            x_label: x_label.into(),
+            y_label: "pixels whose hit/miss differs (%)".into(),
+            series,
+        };
+        c.write(path)?;
+        println!("chart: {}", path.display());
+    }
     Ok(())
 }

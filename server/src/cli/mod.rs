@@ -13,6 +13,7 @@ mod mood;
 mod render;
 mod scenes;
 mod serve;
+mod svg_chart;
 
 #[derive(Parser, Debug)]
 #[command(name = "raybeat", version, about = "Music-driven ray-marched visuals: analysis, rendering, live server, FPGA model")]
