@@ -3,6 +3,19 @@
 // height u16 LE, frame index u64 LE, then width x height x 3 RGB bytes — and JSON
 // `stats` / `error` messages.
 
+// WebGPU scenes with an FPGA twin (names FpgaScene::parse in server/src/fpga/sdf.rs takes).
+// The others show the box, the source design's own scene, rather than an error.
+const FPGA_TWINS: Record<string, string> = {
+  lattice: 'lattice',
+  cube_minus_sphere: 'cube_minus_sphere',
+  menger: 'menger',
+  sierpinski: 'sierpinski',
+};
+
+export function fpgaSceneFor(scene: string | undefined): string {
+  return (scene !== undefined && FPGA_TWINS[scene]) || 'box';
+}
+
 export function startFpgaView(scene: string, canvas: HTMLCanvasElement, stats: HTMLElement): () => void {
   const ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/api/fpga/ws?scene=${encodeURIComponent(scene)}`);
   ws.binaryType = 'arraybuffer';

@@ -4,7 +4,7 @@ import { initGpu } from './gpu';
 import { FrameSocket } from './net';
 import { Player } from './player';
 import { createRenderer, setRenderScale, type Renderer } from './renderer';
-import { startFpgaView } from './fpga';
+import { fpgaSceneFor, startFpgaView } from './fpga';
 import { startMic } from './mic';
 import type { Catalog, ParamsView, SongInfo } from './types';
 import { drawSpectrum, el, renderParams, renderScenes, renderSongs, showGpuError, toast, updateReadouts } from './ui';
@@ -123,7 +123,7 @@ el.fpga.onclick = () => {
     el.fpgaView.hidden = true;
   } else {
     el.fpgaView.hidden = false;
-    stopFpga = startFpgaView(params?.scene ?? 'box', el.fpgaCanvas, el.fpgaStats);
+    stopFpga = startFpgaView(fpgaSceneFor(params?.scene), el.fpgaCanvas, el.fpgaStats);
   }
 };
 

@@ -132,6 +132,44 @@ describe('the page', () => {
     expect(mae).toBeLessThanOrEqual(3);
   });
 
+  it('shows the FPGA model frames beside the WebGPU view, following the live frames', async () => {
+    // synthwave has no FPGA twin: the view shows the box (its Verilator model is built on
+    // first use, about a minute on two cores, in the server's own data folder).
+    const res = await fetch(`${base}api/params`, { method: 'PATCH', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ scene: 'synthwave' }) });
+    expect(res.status).toBe(200);
+    await page.waitForFunction(() => (window as any).raybeat.socket.frames.at(1e9)?.frame.scene === 'synthwave', null, { timeout: 10000 });
+    await page.click('#fpga');
+    expect(await page.$eval('#fpga-view', (e) => (e as HTMLElement).hidden)).toBe(false);
+    await page.waitForFunction(() => /cycles/.test(document.getElementById('fpga-stats')!.textContent ?? ''), null, { timeout: 170000, polling: 500 });
+    expect(await page.$eval('#fpga-stats', (e) => e.textContent)).toMatch(/^FPGA box: [\d,]+ cycles/);
+    const image = () =>
+      page.evaluate(() => {
+        const c = document.getElementById('fpga-canvas') as HTMLCanvasElement;
+        const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+        let lit = 0, sum = 0;
+        for (let i = 0; i < d.length; i += 4) {
+          if (d[i] + d[i + 1] + d[i + 2] > 0) lit++;
+          sum = (sum * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
+        }
+        return { w: c.width, h: c.height, lit, sum };
+      });
+    const first = await image();
+    expect(first.w * first.h).toBeGreaterThan(0);
+    expect(first.lit).toBeGreaterThan(0);
+    // Newer frames move the camera: play the song again (the model build may have outlasted
+    // it) and a different image must follow.
+    await page.evaluate(() => (window as any).raybeat.selectSong('demo', true));
+    let next = first;
+    for (let i = 0; i < 120 && next.sum === first.sum; i++) {
+      await sleep(250);
+      next = await image();
+    }
+    expect(next.sum).not.toBe(first.sum);
+    await page.screenshot({ path: join(artifacts, 'page-fpga.png') });
+    await page.click('#fpga');
+    expect(await page.$eval('#fpga-view', (e) => (e as HTMLElement).hidden)).toBe(true);
+  });
+
   it('microphone mode streams PCM to the server and draws live frames', async () => {
     // chromium's fake capture device (a beeping tone) stands in for a microphone.
     await page.click('#mic');

@@ -13,6 +13,14 @@ use raybeat::{Error, ParamFrame};
 use std::path::PathBuf;
 use std::time::Instant;
 
+use super::song_frames::load_song;
+use raybeat::rig::Rig;
+use raybeat::scene::catalog;
+use std::collections::BTreeMap;
+
+/// Seconds of frames the rig runs over before the rendered one.
+const RIG_WARMUP_S: f64 = 2.0;
+
 use super::svg_chart::{Chart, Series};
 
 #[derive(Args, Debug)]
@@ -41,7 +49,7 @@ pub struct RenderArgs {
     /// Song time in seconds (drives the frame the registers come from).
     #[arg(long, default_value_t = 0.0)]
     pub time: f64,
-    /// Analyse this song for the frame (needs the audio analyzer).
+    /// Analyse this song for the frame (mood, beat and the twin scene's rig drive it).
     #[arg(long)]
     pub song: Option<PathBuf>,
     /// Use the bundled demo song.
@@ -74,23 +82,36 @@ pub fn parse_size(s: &str) -> raybeat::Result<(u32, u32)> {
     Ok((w, h))
 }
 
-/// The registers for a render: the source camera, or those of the frame at `time`.
+/// The registers for a render: the source camera, or those of the frame at `time` (of the
+/// song's pipeline with --song/--demo, else a silent frame). The camera comes from the rig
+/// of the scene's WebGPU twin, run over the seconds before `time` so its smoothing settles;
+/// box and shapes have no twin and take the source's eye orbiting the origin.
 fn registers(a: &RenderArgs, scene: FpgaScene, w: u32, h: u32) -> anyhow::Result<Registers> {
     if !a.time.is_finite() || a.time < 0.0 {
         return Err(Error::bad_input("--time", "must be a finite number of seconds >= 0").into());
     }
-    if a.song.is_some() || a.demo {
-        return Err(Error::Unavailable("--song/--demo need the audio analyzer, which is not merged into this branch yet; use --time with the silent frame".into()).into());
-    }
     if a.source_camera {
         return Ok(Registers::source_camera(scene, w, h));
     }
-    let mut frame = ParamFrame::silent(a.time);
-    // until the rig is merged: the source's eye, slowly orbiting with song time
-    let ang = 0.2 * a.time as f32;
-    let (s, c) = ang.sin_cos();
-    frame.camera.eye = [-3.0 * c + 5.0 * s, -4.0, -5.0 * c - 3.0 * s];
-    frame.camera.fov_y = 2.0 * (0.5f32).atan();
+    let song = load_song(a.song.as_deref(), a.demo)?;
+    let frame_at = |t: f64| song.as_ref().map(|s| s.frame_at(t)).unwrap_or_else(|| ParamFrame::silent(t));
+    let mut frame = frame_at(a.time);
+    match scene.gpu_twin() {
+        Some(twin) => {
+            let mut rig = Rig::for_scene(catalog().require(twin)?);
+            let none = BTreeMap::new();
+            let mut t = (a.time - RIG_WARMUP_S).max(0.0);
+            while t < a.time {
+                rig.resolve(&mut frame_at(t), &none);
+                t += 1.0 / 60.0;
+            }
+            rig.resolve(&mut frame, &none);
+        }
+        None => {
+            frame.scene.clear();
+            frame.camera = Registers::orbit_camera(scene, a.time);
+        }
+    }
     let mut r = Registers::from_frame(&frame, scene.name());
     let fov = frame.camera.fov_y;
     r.width = w;

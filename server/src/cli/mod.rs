@@ -13,6 +13,7 @@ mod mood;
 mod render;
 mod scenes;
 mod serve;
+mod song_frames;
 mod svg_chart;
 
 #[derive(Parser, Debug)]

@@ -1,17 +1,18 @@
 //! `raybeat render`: one frame (PNG), a PNG sequence (DIR/) or an mp4 (via ffmpeg, with the
-//! song's audio) of a scene, each frame taken from the Analyzer's output at its song time
-//! and resolved by the scene's rig.
+//! song's audio) of a scene, each frame taken from the song's pipeline output (Analyzer and
+//! mood) at its song time and resolved by the scene's rig.
 
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use raybeat::audio::analyzer::{analyze, AnalyzerConfig, SongAnalysis};
 use raybeat::render::{compare, gpu, video, RenderOptions, Renderer};
 use raybeat::rig::Rig;
 use raybeat::scene::catalog;
 use raybeat::{Error, ParamFrame};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+use super::song_frames::load_song;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -56,29 +57,6 @@ pub struct RenderArgs {
 /// Seconds of frames the rig is run over before a single frame, so smoothing is settled.
 const WARMUP_S: f64 = 2.0;
 
-struct Song {
-    analysis: SongAnalysis,
-    fps: f32,
-    /// WAV bytes of the audio, for muxing into the video.
-    wav: Vec<u8>,
-}
-
-impl Song {
-    fn duration(&self) -> f64 {
-        self.analysis.duration_s
-    }
-
-    /// The analysis frame for song time t: frames[floor(t * fps)], clamped to the song.
-    fn frame_at(&self, t: f64) -> ParamFrame {
-        let n = self.analysis.frames.len();
-        if n == 0 {
-            return ParamFrame::silent(t);
-        }
-        let i = ((t.max(0.0) * self.fps as f64).floor() as usize).min(n - 1);
-        self.analysis.frames[i].clone()
-    }
-}
-
 fn parse_size(s: &str) -> Result<(u32, u32), Error> {
     let bad = || Error::bad_input("--size", format!("{s:?} is not WxH (e.g. 1280x720)"));
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
@@ -99,23 +77,6 @@ fn parse_overrides(items: &[String], rig: &Rig) -> Result<BTreeMap<String, f32>,
         out.insert(k.trim().to_string(), v);
     }
     Ok(out)
-}
-
-fn load_song(args: &RenderArgs) -> anyhow::Result<Option<Song>> {
-    let audio = if let Some(path) = &args.song {
-        raybeat::audio::decode::decode_file(path)?
-    } else if args.demo {
-        raybeat::audio::demo::demo_song().audio.clone()
-    } else {
-        return Ok(None);
-    };
-    let cfg = AnalyzerConfig::default();
-    let bar = ProgressBar::new(100).with_message("analysing");
-    bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {percent}%").expect("static template"));
-    let analysis = analyze(&audio, &cfg, &mut |p| bar.set_position((p.clamp(0.0, 1.0) * 100.0) as u64))?;
-    bar.finish_and_clear();
-    let wav = raybeat::audio::decode::encode_wav_i16(&audio);
-    Ok(Some(Song { analysis, fps: cfg.fps, wav }))
 }
 
 enum Output {
@@ -175,7 +136,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if matches!(output, Output::Mp4(_)) {
         video::check_ffmpeg()?;
     }
-    let song = load_song(&args)?;
+    let song = load_song(args.song.as_deref(), args.demo)?;
     let opts = RenderOptions { cone: !args.no_cone, ..Default::default() };
     let (device, queue) = gpu::headless_device()?;
     let mut renderer = Renderer::new(device, queue);

@@ -113,13 +113,28 @@ impl Registers {
         }
     }
 
+    /// The camera of a frame that has no camera for this scene: the source's eye
+    /// (-3,-4,-5) (for the shapes scene, whose floor that eye is under, (3,2,-4)), orbiting
+    /// the origin about the y axis by 0.2 rad per song second, 53° vertical field of view.
+    pub fn orbit_camera(scene: FpgaScene, time: f64) -> crate::frame::Camera {
+        let [x, y, z] = if scene == FpgaScene::Shapes { [3.0, 2.0, -4.0] } else { [-3.0f32, -4.0, -5.0] };
+        let (s, c) = (0.2 * time as f32).sin_cos();
+        crate::frame::Camera { eye: [x * c - z * s, y, z * c + x * s], target: [0.0; 3], up: [0.0, 1.0, 0.0], fov_y: 2.0 * (0.5f32).atan() }
+    }
+
     /// Registers for one frame: camera from `frame.camera`, palette and enables from
     /// `frame.visual`, scene parameters from `frame.params` (keys `size`, `radius`,
     /// `floor`, `width`, `period`; missing keys keep the scene's defaults). For the infinite
     /// lattice the eye also flies forward by `flight` speed x 60 units per song second, the
-    /// source's fly-through. Frame size 320x240; callers may change it.
+    /// source's fly-through, unless the frame was resolved by the lattice's own rig (which
+    /// flies already). A frame resolved for another scene (its `scene` names a WebGPU scene
+    /// that is not this one's [`FpgaScene::gpu_twin`], e.g. synthwave while the FPGA shows the
+    /// box) carries a camera aimed elsewhere: [`Registers::orbit_camera`] replaces it. Frame
+    /// size 320x240; callers may change it.
     pub fn from_frame(frame: &ParamFrame, scene: &str) -> Registers {
         let s = FpgaScene::parse(scene).unwrap_or(FpgaScene::Box);
+        let twin_frame = !frame.scene.is_empty() && s.gpu_twin() == Some(frame.scene.as_str());
+        let foreign = !frame.scene.is_empty() && !twin_frame;
         let (mut params, mut rep) = s.defaults();
         let get = |k: &str| frame.params.get(k).copied().filter(|v| v.is_finite() && *v > 0.0);
         match s {
@@ -137,10 +152,10 @@ impl Registers {
             }
             FpgaScene::Menger | FpgaScene::Sierpinski => {}
         }
-        let cam = frame.camera;
+        let cam = if foreign { Registers::orbit_camera(s, frame.time) } else { frame.camera };
         let mut eye = cam.eye;
         let mut target = cam.target;
-        if s == FpgaScene::Crosses {
+        if s == FpgaScene::Crosses && !twin_frame {
             let v = frame.visual.flight[0] * 60.0 * frame.time as f32;
             let f = normalize([0, 1, 2].map(|i| f64::from(target[i] - eye[i]))).unwrap_or([0.0, 0.0, -1.0]);
             for i in 0..3 {
@@ -266,6 +281,27 @@ mod tests {
         r.validate().unwrap();
         let w = r.bits(super::super::float::FP27).writes();
         assert!(w.contains(&(addr::ENABLES, 0b1101)));
+    }
+
+    #[test]
+    fn a_frame_resolved_for_a_scene_without_this_twin_gets_the_orbit_camera() {
+        let mut f = ParamFrame::silent(3.0);
+        f.scene = "synthwave".into();
+        f.camera.eye = [0.0, 2.0, 40.0];
+        f.camera.target = [0.0, 2.0, 0.0];
+        let r = Registers::from_frame(&f, "box");
+        let orbit = Registers::orbit_camera(FpgaScene::Box, 3.0);
+        assert_eq!(r.eye, orbit.eye);
+        assert_ne!(Registers::orbit_camera(FpgaScene::Box, 4.0).eye, orbit.eye, "the orbit moves with song time");
+        // the twin's own camera is kept: sierpinski frames drive the FPGA sierpinski
+        f.scene = "sierpinski".into();
+        assert_eq!(Registers::from_frame(&f, "sierpinski").eye, [0.0, 2.0, 40.0]);
+        // the page's menger is a repeated sponge flown through: not the FPGA's one sponge
+        f.scene = "menger".into();
+        assert_eq!(Registers::from_frame(&f, "menger").eye, Registers::orbit_camera(FpgaScene::Menger, 3.0).eye);
+        // and a frame that names no scene keeps its camera (the CLI sets one)
+        f.scene.clear();
+        assert_eq!(Registers::from_frame(&f, "box").eye, [0.0, 2.0, 40.0]);
     }
 
     #[test]

@@ -62,6 +62,19 @@ impl FpgaScene {
         Ok(s)
     }
 
+    /// The WebGPU scene with the same geometry where it stands (its catalog name), if there
+    /// is one: its rig's camera then frames this scene too. Box and shapes have none, and
+    /// neither has the Menger sponge: the page's Menger is an infinite, repeated sponge that
+    /// its camera flies through, the FPGA's one sponge at the origin.
+    pub fn gpu_twin(self) -> Option<&'static str> {
+        match self {
+            FpgaScene::Crosses => Some("lattice"),
+            FpgaScene::BoxMinusSphere => Some("cube_minus_sphere"),
+            FpgaScene::Sierpinski => Some("sierpinski"),
+            FpgaScene::Box | FpgaScene::Shapes | FpgaScene::Menger => None,
+        }
+    }
+
     /// Default scene parameters p0..p3 and repetition power (the source's numbers).
     pub fn defaults(self) -> ([f32; 4], u8) {
         match self {

@@ -1,0 +1,49 @@
+//! The frames of a song for the offline commands (`render`, `fpga render`): the same
+//! pipeline as the server (Analyzer, then the mood tracker), so a rendered frame carries the
+//! mood's visual configuration exactly as the page's does.
+
+use indicatif::{ProgressBar, ProgressStyle};
+use raybeat::audio::analyzer::{AnalyzerConfig, SongAnalysis};
+use raybeat::ParamFrame;
+use std::path::Path;
+
+pub struct Song {
+    pub analysis: SongAnalysis,
+    pub fps: f32,
+    /// WAV bytes of the audio, for muxing into a video.
+    pub wav: Vec<u8>,
+}
+
+impl Song {
+    pub fn duration(&self) -> f64 {
+        self.analysis.duration_s
+    }
+
+    /// The analysis frame for song time t: frames[floor(t * fps)], clamped to the song.
+    pub fn frame_at(&self, t: f64) -> ParamFrame {
+        let n = self.analysis.frames.len();
+        if n == 0 {
+            return ParamFrame::silent(t);
+        }
+        let i = ((t.max(0.0) * self.fps as f64).floor() as usize).min(n - 1);
+        self.analysis.frames[i].clone()
+    }
+}
+
+/// Decode and analyse `song`, or the demo song; `None` when neither is asked for.
+pub fn load_song(song: Option<&Path>, demo: bool) -> anyhow::Result<Option<Song>> {
+    let audio = if let Some(path) = song {
+        raybeat::audio::decode::decode_file(path)?
+    } else if demo {
+        raybeat::audio::demo::demo_song().audio.clone()
+    } else {
+        return Ok(None);
+    };
+    let cfg = AnalyzerConfig::default();
+    let bar = ProgressBar::new(100).with_message("analysing");
+    bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {percent}%").expect("static template"));
+    let data = raybeat::pipeline::analyze_song(&audio, &cfg, &mut |p| bar.set_position((p.clamp(0.0, 1.0) * 100.0) as u64))?;
+    bar.finish_and_clear();
+    let wav = raybeat::audio::decode::encode_wav_i16(&audio);
+    Ok(Some(Song { analysis: data.analysis, fps: cfg.fps, wav }))
+}
