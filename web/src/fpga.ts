@@ -19,7 +19,10 @@ export function fpgaSceneFor(scene: string | undefined): string {
 export function startFpgaView(scene: string, canvas: HTMLCanvasElement, stats: HTMLElement): () => void {
   const ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/api/fpga/ws?scene=${encodeURIComponent(scene)}`);
   ws.binaryType = 'arraybuffer';
+  // After stop() this socket's late messages and close must not touch a newer view's text.
+  let stopped = false;
   ws.onmessage = (e) => {
+    if (stopped) return;
     if (typeof e.data === 'string') {
       const m = JSON.parse(e.data);
       if (m.type === 'error') stats.textContent = `FPGA model: ${m.message}`;
@@ -48,6 +51,11 @@ export function startFpgaView(scene: string, canvas: HTMLCanvasElement, stats: H
     }
     g.putImageData(img, 0, 0);
   };
-  ws.onclose = () => (stats.textContent += ' (closed)');
-  return () => ws.close();
+  ws.onclose = () => {
+    if (!stopped) stats.textContent += ' (closed)';
+  };
+  return () => {
+    stopped = true;
+    ws.close();
+  };
 }

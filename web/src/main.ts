@@ -16,6 +16,7 @@ let songs: SongInfo[] = [];
 let renderer: Renderer | undefined;
 let stopMic: (() => void) | undefined;
 let stopFpga: (() => void) | undefined;
+let fpgaScene = '';
 
 const refreshSongs = async () => {
   songs = await api.songs();
@@ -34,6 +35,12 @@ const socket = new FrameSocket(wsUrl, {
   onParams: (p) => {
     params = p;
     showParams();
+    // An open FPGA view follows the scene: reconnect when its twin changes.
+    if (stopFpga && fpgaSceneFor(p.scene) !== fpgaScene) {
+      stopFpga();
+      fpgaScene = fpgaSceneFor(p.scene);
+      stopFpga = startFpgaView(fpgaScene, el.fpgaCanvas, el.fpgaStats);
+    }
   },
   onProgress: (_song, _p, status) => {
     if (status !== 'analyzing') void refreshSongs();
@@ -123,7 +130,8 @@ el.fpga.onclick = () => {
     el.fpgaView.hidden = true;
   } else {
     el.fpgaView.hidden = false;
-    stopFpga = startFpgaView(fpgaSceneFor(params?.scene), el.fpgaCanvas, el.fpgaStats);
+    fpgaScene = fpgaSceneFor(params?.scene);
+    stopFpga = startFpgaView(fpgaScene, el.fpgaCanvas, el.fpgaStats);
   }
 };
 

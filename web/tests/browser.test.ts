@@ -140,7 +140,7 @@ describe('the page', () => {
     await page.waitForFunction(() => (window as any).raybeat.socket.frames.at(1e9)?.frame.scene === 'synthwave', null, { timeout: 10000 });
     await page.click('#fpga');
     expect(await page.$eval('#fpga-view', (e) => (e as HTMLElement).hidden)).toBe(false);
-    await page.waitForFunction(() => /cycles/.test(document.getElementById('fpga-stats')!.textContent ?? ''), null, { timeout: 170000, polling: 500 });
+    await page.waitForFunction(() => /cycles/.test(document.getElementById('fpga-stats')!.textContent ?? ''), null, { timeout: 280000, polling: 500 });
     expect(await page.$eval('#fpga-stats', (e) => e.textContent)).toMatch(/^FPGA box: [\d,]+ cycles/);
     const image = () =>
       page.evaluate(() => {
@@ -168,7 +168,7 @@ describe('the page', () => {
     await page.screenshot({ path: join(artifacts, 'page-fpga.png') });
     await page.click('#fpga');
     expect(await page.$eval('#fpga-view', (e) => (e as HTMLElement).hidden)).toBe(true);
-  });
+  }, 330000); // the model build: about 80 s here, more on a slower machine
 
   it('microphone mode streams PCM to the server and draws live frames', async () => {
     // chromium's fake capture device (a beeping tone) stands in for a microphone.
