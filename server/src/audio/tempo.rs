@@ -57,12 +57,30 @@ impl Default for TempoConfig {
 /// Number of beat harmonics in the comb.
 const HARMONICS: usize = 4;
 
+/// One tap of the comb: the acf at a fractional lag, as the two neighbouring lags and their
+/// interpolation weights (`None` beyond the stored range, where the acf reads as 0).
+#[derive(Clone, Copy)]
+struct Tap(Option<(usize, f64, f64)>);
+
+/// A candidate tempo of the search grid with everything about it that does not change from
+/// one estimate to the next: its prior and where its comb reads the acf. The search visits
+/// the same grid points every update, so computing these once (instead of a log2, an exp, a
+/// divide and four floors per candidate per update) gives the same scores, bit for bit.
+#[derive(Clone, Copy)]
+struct Candidate {
+    bpm: f64,
+    prior: f64,
+    taps: [Tap; HARMONICS],
+}
+
 pub struct TempoEstimator {
     cfg: TempoConfig,
     /// OSS frames per second.
     rate: f64,
+    /// Mean-removed OSS, newest first from `head`, stored twice (`hist[i] == hist[i + lags]`)
+    /// so that `hist[head..head + lags]` is o[n], o[n-1], ... as one contiguous slice.
     hist: Vec<f32>,
-    pos: usize,
+    head: usize,
     acf: Vec<f64>,
     smooth: Vec<f64>,
     beta: f64,
@@ -71,6 +89,11 @@ pub struct TempoEstimator {
     n: u64,
     since_update: u64,
     update_every: u64,
+    /// The coarse 0.5 BPM grid.
+    coarse: Vec<Candidate>,
+    /// The 0.01 BPM grid around the coarse point `refine_for` (rebuilt when the coarse peak moves).
+    refine: Vec<Candidate>,
+    refine_for: Option<usize>,
     /// Current estimate (the last good one when confidence drops).
     pub bpm: Option<f32>,
     pub confidence: f32,
@@ -79,10 +102,11 @@ pub struct TempoEstimator {
 impl TempoEstimator {
     pub fn new(rate: f64, cfg: TempoConfig) -> Self {
         let max_lag = (HARMONICS as f64 * rate * 60.0 / cfg.min_bpm as f64).ceil() as usize + 4;
-        TempoEstimator {
+        let lags = max_lag + 1;
+        let mut t = TempoEstimator {
             rate,
-            hist: vec![0.0; max_lag + 1],
-            pos: 0,
+            hist: vec![0.0; 2 * lags],
+            head: 0,
             acf: vec![0.0; max_lag + 1],
             smooth: vec![0.0; max_lag + 1],
             beta: (-1.0 / (cfg.memory_s as f64 * rate)).exp(),
@@ -91,29 +115,66 @@ impl TempoEstimator {
             n: 0,
             since_update: 0,
             update_every: ((cfg.update_s as f64 * rate).round() as u64).max(1),
+            coarse: Vec::new(),
+            refine: Vec::new(),
+            refine_for: None,
             bpm: None,
             confidence: 0.0,
             cfg,
+        };
+        let (lo, hi) = t.search_range();
+        let mut b = lo;
+        while b <= hi {
+            t.coarse.push(t.candidate(b));
+            b += 0.5;
         }
+        t
+    }
+
+    /// Search range: 2% of slack at both ends, so that a song at exactly 200 (or 60) BPM,
+    /// whose estimate wobbles by a fraction of a BPM, is not pushed to its octave.
+    fn search_range(&self) -> (f64, f64) {
+        (self.cfg.min_bpm as f64 * 0.98, self.cfg.max_bpm as f64 * 1.02)
+    }
+
+    fn tap(&self, lag: f64) -> Tap {
+        let i = lag.floor();
+        let f = lag - i;
+        let i = i as usize;
+        Tap((i + 1 < self.smooth.len()).then_some((i, 1.0 - f, f)))
+    }
+
+    fn candidate(&self, bpm: f64) -> Candidate {
+        let lag = self.lag_of(bpm);
+        Candidate { bpm, prior: self.prior(bpm), taps: std::array::from_fn(|h| self.tap((h + 1) as f64 * lag)) }
+    }
+
+    /// [`Self::score`] of a precomputed candidate: the same operations in the same order.
+    fn score_of(smooth: &[f64], c: &Candidate) -> f64 {
+        let mut s = 0.0;
+        for t in &c.taps {
+            s += match t.0 {
+                Some((i, wa, wb)) => smooth[i] * wa + smooth[i + 1] * wb,
+                None => 0.0,
+            };
+        }
+        (s / HARMONICS as f64).max(0.0) * c.prior
     }
 
     /// Feeds one OSS value; returns true when the estimate was refreshed.
     pub fn push(&mut self, oss: f32) -> bool {
         self.mean += (oss as f64 - self.mean) * self.mean_k;
         let o = oss as f64 - self.mean;
-        let len = self.hist.len();
-        self.hist[self.pos] = o as f32;
-        // acf[L] += o[n] * o[n-L]; hist[pos - L] is o[n-L].
-        // Lags 0..=pos read hist[pos..=0]; lags pos+1.. wrap to hist[len-1..pos+1].
+        let lags = self.acf.len();
+        self.head = (self.head + lags - 1) % lags;
+        self.hist[self.head] = o as f32;
+        self.hist[self.head + lags] = o as f32;
+        // acf[L] = beta acf[L] + o[n] o[n-L]; hist[head + L] is o[n-L]: one forward pass that
+        // the compiler vectorises.
         let beta = self.beta;
-        let (near, far) = self.acf.split_at_mut(self.pos + 1);
-        for (a, h) in near.iter_mut().zip(self.hist[..=self.pos].iter().rev()) {
-            *a = beta * *a + o * *h as f64;
+        for (a, &h) in self.acf.iter_mut().zip(&self.hist[self.head..self.head + lags]) {
+            *a = beta * *a + o * h as f64;
         }
-        for (a, h) in far.iter_mut().zip(self.hist[self.pos + 1..].iter().rev()) {
-            *a = beta * *a + o * *h as f64;
-        }
-        self.pos = (self.pos + 1) % len;
         self.n += 1;
         self.since_update += 1;
         if self.since_update >= self.update_every && self.n as f64 >= self.cfg.warmup_s as f64 * self.rate {
@@ -164,45 +225,66 @@ impl TempoEstimator {
         (-0.5 * oct * oct).exp()
     }
 
+    /// The direct form of a candidate's score ([`Self::score_of`] is the precomputed one).
+    #[cfg(test)]
     fn score(&self, bpm: f64) -> f64 {
         self.comb(self.lag_of(bpm), 0.0).max(0.0) * self.prior(bpm)
     }
 
     fn estimate(&mut self) {
-        // Light smoothing across lags so the comb sees pulse trains that fall between hops.
+        // Light smoothing across lags so the comb sees pulse trains that fall between hops
+        // (reflected at lag 0, clamped at the last lag; the interior without the index care).
         let n = self.acf.len();
         let a = |i: isize| self.acf[i.unsigned_abs().min(n - 1)];
-        for i in 0..n {
+        let edge = |i: usize| {
             let k = i as isize;
-            self.smooth[i] = (a(k - 2) + 2.0 * a(k - 1) + 3.0 * a(k) + 2.0 * a(k + 1) + a(k + 2)) / 9.0;
+            (a(k - 2) + 2.0 * a(k - 1) + 3.0 * a(k) + 2.0 * a(k + 1) + a(k + 2)) / 9.0
+        };
+        if n >= 5 {
+            for (s, w) in self.smooth[2..n - 2].iter_mut().zip(self.acf.windows(5)) {
+                *s = (w[0] + 2.0 * w[1] + 3.0 * w[2] + 2.0 * w[3] + w[4]) / 9.0;
+            }
+            for i in [0, 1, n - 2, n - 1] {
+                self.smooth[i] = edge(i);
+            }
+        } else {
+            for i in 0..n {
+                self.smooth[i] = edge(i);
+            }
         }
         let zero = self.smooth[0];
         if zero <= 1e-12 {
             self.confidence = 0.0;
             return;
         }
-        // 2% of slack at both ends, so that a song at exactly 200 (or 60) BPM, whose
-        // estimate wobbles by a fraction of a BPM, is not pushed to its octave.
-        let (lo, hi) = (self.cfg.min_bpm as f64 * 0.98, self.cfg.max_bpm as f64 * 1.02);
-        let mut best = (lo, f64::MIN);
-        let mut b = lo;
-        while b <= hi {
-            let s = self.score(b);
-            if s > best.1 {
-                best = (b, s);
+        let (lo, hi) = self.search_range();
+        // coarse grid; every score is >= 0, so the first candidate always takes the lead
+        let (mut best_i, mut best_s) = (0, f64::MIN);
+        for (i, c) in self.coarse.iter().enumerate() {
+            let s = Self::score_of(&self.smooth, c);
+            if s > best_s {
+                (best_i, best_s) = (i, s);
             }
-            b += 0.5;
         }
+        let Some(best) = self.coarse.get(best_i).map(|c| c.bpm) else { return };
         // Refine around the coarse peak.
-        let (mut fine, mut fine_s) = best;
-        let mut b = (best.0 - 0.5).max(lo);
-        while b <= (best.0 + 0.5).min(hi) {
-            let s = self.score(b);
+        if self.refine_for != Some(best_i) {
+            self.refine.clear();
+            let mut b = (best - 0.5).max(lo);
+            while b <= (best + 0.5).min(hi) {
+                let c = self.candidate(b);
+                self.refine.push(c);
+                b += 0.01;
+            }
+            self.refine_for = Some(best_i);
+        }
+        let (mut fine, mut fine_s) = (best, best_s);
+        for c in &self.refine {
+            let s = Self::score_of(&self.smooth, c);
             if s > fine_s {
-                fine = b;
+                fine = c.bpm;
                 fine_s = s;
             }
-            b += 0.01;
         }
         let mut bpm = fine;
         if 2.0 * bpm <= hi {
