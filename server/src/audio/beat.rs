@@ -41,7 +41,10 @@ pub struct BeatTracker {
     cfg: BeatConfig,
     hop_s: f64,
     offset_s: f64,
+    /// Ring of the OSS (a power of two long), stored twice (`oss[i] == oss[i + len]`), so
+    /// that any run of positions in the ring is one contiguous slice.
     oss: Vec<f32>,
+    len: usize,
     n: u64,
     scores: Vec<f64>,
     anchor: Option<f64>,
@@ -63,7 +66,8 @@ impl BeatTracker {
             cfg,
             hop_s,
             offset_s,
-            oss: vec![0.0; need.next_power_of_two()],
+            oss: vec![0.0; 2 * need.next_power_of_two()],
+            len: need.next_power_of_two(),
             n: 0,
             scores: Vec::with_capacity(max_p),
             anchor: None,
@@ -81,8 +85,9 @@ impl BeatTracker {
     /// Feeds one OSS value; `now` is the playback time at the end of this hop, `bpm` the tempo
     /// to follow (None: no tempo yet, no beats). Returns the time of a beat emitted now.
     pub fn step(&mut self, oss: f32, now: f64, bpm: Option<f32>) -> Option<f64> {
-        let m = self.oss.len() - 1;
+        let m = self.len - 1;
         self.oss[(self.n as usize) & m] = oss;
+        self.oss[((self.n as usize) & m) + self.len] = oss;
         self.n += 1;
         let bpm = bpm? as f64;
         let period = 60.0 / bpm;
@@ -122,25 +127,37 @@ impl BeatTracker {
         // and the inner loop walks the ring (this loop was 11% of the analysis profile).
         self.scores.resize(cands, 0.0);
         self.scores.iter_mut().for_each(|s| *s = 0.0);
-        let oldest = self.n.saturating_sub(self.oss.len() as u64) as i64;
-        let m = self.oss.len() - 1;
+        let oldest = self.n.saturating_sub(self.len as u64) as i64;
+        let m = self.len - 1;
         let mut w = 1.0f64;
         for k in 0..self.cfg.profile_beats {
             let base = newest - k as f64 * p;
             let i0 = base.floor();
             let f = (base - i0) as f32;
             let i0 = i0 as i64;
-            for (q, s) in self.scores.iter_mut().enumerate() {
-                let i = i0 - q as i64;
-                // same values as oss_at: zero outside the history, no neighbour past the newest
-                let v = if i < oldest || i < 0 {
-                    0.0
-                } else if i + 1 >= self.n as i64 {
-                    if i + 1 == self.n as i64 { self.oss[(i as usize) & m] } else { 0.0 }
-                } else {
-                    self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
-                };
-                *s += w * v as f64;
+            // candidate q reads positions i0 - q and i0 - q + 1
+            let lo = i0 - (cands as i64 - 1);
+            let start = (lo.max(0) as usize) & m;
+            let run = self.oss.get(start..start + cands + 1).filter(|_| lo >= oldest.max(0) && i0 + 1 < self.n as i64);
+            if let Some(run) = run {
+                // all inside the history: one contiguous run of the ring, newest candidate last
+                for (s, x) in self.scores.iter_mut().zip(run.windows(2).rev()) {
+                    let v = x[0] * (1.0 - f) + x[1] * f;
+                    *s += w * v as f64;
+                }
+            } else {
+                for (q, s) in self.scores.iter_mut().enumerate() {
+                    let i = i0 - q as i64;
+                    // same values as oss_at: zero outside the history, no neighbour past the newest
+                    let v = if i < oldest || i < 0 {
+                        0.0
+                    } else if i + 1 >= self.n as i64 {
+                        if i + 1 == self.n as i64 { self.oss[(i as usize) & m] } else { 0.0 }
+                    } else {
+                        self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
+                    };
+                    *s += w * v as f64;
+                }
             }
             w *= self.cfg.decay as f64;
         }
