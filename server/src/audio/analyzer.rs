@@ -285,6 +285,31 @@ impl Analyzer {
 
     /// Mixes, sanitises and stores a run of whole sample frames that crosses no boundary.
     fn mix_run(&mut self, run: &[f32]) {
+        // Almost every run is clean (finite, within the limit): then mono and stereo skip the
+        // per-sample checks and go through straight loops. Same values and the same additions
+        // in the same order as the sample-at-a-time path below.
+        let clean = run.iter().fold(true, |ok, x| ok & (x.abs() <= SAMPLE_LIMIT));
+        if clean && self.channels <= 2 {
+            let start = self.acc.wave.len();
+            let [mut s0, mut s1] = self.acc.sum_sq;
+            if self.channels == 1 {
+                self.acc.wave.extend_from_slice(run);
+                for &x in run {
+                    s0 += (x as f64) * (x as f64);
+                }
+                s1 = s0;
+            } else {
+                self.acc.wave.extend(run.chunks_exact(2).map(|f| (f[0] + f[1]) * 0.5));
+                for f in run.chunks_exact(2) {
+                    s0 += (f[0] as f64) * (f[0] as f64);
+                    s1 += (f[1] as f64) * (f[1] as f64);
+                }
+            }
+            self.acc.sum_sq = [s0, s1];
+            ring_write(&mut self.ring, self.total, &self.acc.wave[start..]);
+            self.total += (self.acc.wave.len() - start) as u64;
+            return;
+        }
         let mask = self.ring.len() - 1;
         // the same additions in the same order as one sample at a time
         let [mut s0, mut s1] = self.acc.sum_sq;
@@ -376,14 +401,14 @@ impl Analyzer {
         self.boundaries(out);
     }
 
-    /// Copies the newest `dst.len()` mono samples (oldest first) out of the ring.
+    /// Copies the newest `dst.len()` mono samples (oldest first) out of the ring: at most two
+    /// slices (the ring's length is a power of two of at least `dst.len()`).
     fn copy_recent(ring: &[f32], total: u64, dst: &mut [f32]) {
         let n = dst.len();
-        let mask = ring.len() - 1;
-        let start = total as usize + ring.len() - n;
-        for (i, d) in dst.iter_mut().enumerate() {
-            *d = ring[(start + i) & mask];
-        }
+        let start = (total as usize).wrapping_sub(n) & (ring.len() - 1);
+        let first = n.min(ring.len() - start);
+        dst[..first].copy_from_slice(&ring[start..start + first]);
+        dst[first..].copy_from_slice(&ring[..n - first]);
     }
 
     fn onset_hop(&mut self) {
@@ -502,6 +527,18 @@ impl Analyzer {
         self.next_frame_end = self.frame_boundary(self.frame_index + 1);
         frame
     }
+}
+
+/// Stores `src`, the samples from stream position `total` on, into the power-of-two `ring`
+/// (only the newest `ring.len()` of them matter).
+fn ring_write(ring: &mut [f32], total: u64, src: &[f32]) {
+    let len = ring.len();
+    let skip = src.len().saturating_sub(len);
+    let (src, total) = (&src[skip..], total + skip as u64);
+    let start = (total as usize) & (len - 1);
+    let first = src.len().min(len - start);
+    ring[start..start + first].copy_from_slice(&src[..first]);
+    ring[..src.len() - first].copy_from_slice(&src[first..]);
 }
 
 /// Peak-preserving downsample: each output point is the sample of largest magnitude in its
