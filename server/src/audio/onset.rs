@@ -76,15 +76,17 @@ pub struct OnsetDetector {
     spectrum: Spectrum,
     hop: usize,
     sample_rate: u32,
-    /// Bin ranges the flux is measured on (one bin each).
-    bands: Vec<(usize, usize)>,
+    /// First bin of the flux (each bin from here on is one value of the log spectrum).
+    lo_bin: usize,
     /// Log spectra of the last two hops (ring of 2), the reference is the older one.
     prev_log: [Vec<f32>; 2],
     cur_log: Vec<f32>,
     /// Ring of recent flux values for the median.
     recent: Vec<f32>,
     recent_pos: usize,
-    sort_buf: Vec<f32>,
+    /// The same values kept sorted (by `total_cmp`): one value leaves and one enters per
+    /// hop, so the median is read off instead of selected from a copy every hop.
+    sorted: Vec<f32>,
     /// Ring of the flux over the last ~100 ms, for the moving-average part of the threshold.
     short: Vec<f32>,
     short_pos: usize,
@@ -103,19 +105,19 @@ impl OnsetDetector {
         let bin_hz = sample_rate as f32 / win as f32;
         let lo = ((cfg.lo_hz / bin_hz).ceil() as usize).max(1);
         let hi = ((cfg.hi_hz / bin_hz).floor() as usize).min(win / 2).max(lo + 1);
-        let bands: Vec<(usize, usize)> = (lo..hi).map(|k| (k, k + 1)).collect();
+        let bins = hi - lo;
         let med_len = ((cfg.median_window_s as f64 * sample_rate as f64 / hop as f64).round() as usize).max(3);
         OnsetDetector {
             cfg,
             spectrum: Spectrum::new(win),
             hop,
             sample_rate,
-            prev_log: [vec![0.0; bands.len()], vec![0.0; bands.len()]],
-            cur_log: vec![0.0; bands.len()],
-            bands,
+            prev_log: [vec![0.0; bins], vec![0.0; bins]],
+            cur_log: vec![0.0; bins],
+            lo_bin: lo,
             recent: vec![0.0; med_len],
             recent_pos: 0,
-            sort_buf: vec![0.0; med_len],
+            sorted: vec![0.0; med_len],
             short: vec![0.0; ((0.1 * sample_rate as f64 / hop as f64).round() as usize).max(2)],
             short_pos: 0,
             flux_hist: [0.0; 5],
@@ -158,13 +160,26 @@ impl OnsetDetector {
         self.spectrum.input_mut()
     }
 
+    /// Replaces one occurrence of `old` in the sorted `v` by `new`, keeping it sorted: the
+    /// elements between the two positions shift by one.
+    fn replace_sorted(v: &mut [f32], old: f32, new: f32) {
+        let at = v.partition_point(|x| x.total_cmp(&old).is_lt());
+        let to = v.partition_point(|x| x.total_cmp(&new).is_lt());
+        if to > at {
+            // new goes after old's slot: shift (at, to) left by one
+            v.copy_within(at + 1..to, at);
+            v[to - 1] = new;
+        } else {
+            v.copy_within(to..at, to + 1);
+            v[to] = new;
+        }
+    }
+
     /// Processes one hop whose window ends at `end_time` seconds (the time of its last sample + 1).
     pub fn process(&mut self, end_time: f64) -> FluxStep {
         let gain = self.cfg.log_gain;
         let mags = self.spectrum.compute();
-        for (c, &(a, b)) in self.cur_log.iter_mut().zip(self.bands.iter()) {
-            // one-bin bands (all of them by default) skip the sum and the divide: same value
-            let m = if b == a + 1 { mags[a] } else { mags[a..b].iter().sum::<f32>() / (b - a) as f32 };
+        for (c, &m) in self.cur_log.iter_mut().zip(&mags[self.lo_bin..]) {
             *c = (1.0 + gain * m).ln();
         }
         // Difference against the spectrum two hops back, max-filtered over 3 bins (as in
@@ -198,11 +213,10 @@ impl OnsetDetector {
             flux = 0.0;
         }
         // Adaptive threshold from the median of the recent flux (this hop included).
-        self.recent[self.recent_pos] = flux;
+        let leaving = std::mem::replace(&mut self.recent[self.recent_pos], flux);
         self.recent_pos = (self.recent_pos + 1) % self.recent.len();
-        self.sort_buf.copy_from_slice(&self.recent);
-        let mid = self.sort_buf.len() / 2;
-        let (_, median, _) = self.sort_buf.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+        Self::replace_sorted(&mut self.sorted, leaving, flux);
+        let median = &self.sorted[self.sorted.len() / 2];
         // Moving average of the last ~100 ms (before this hop): right after a strong onset it
         // stays high, so the ragged decay of a noisy hit cannot fire a second onset.
         let avg = self.short.iter().sum::<f32>() / self.short.len() as f32;
