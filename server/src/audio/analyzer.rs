@@ -94,6 +94,10 @@ impl AnalyzerConfig {
         if times.iter().any(|t| !t.is_finite() || *t < 0.0) {
             return Err(Error::bad_input("envelope times", "must be finite and >= 0"));
         }
+        let g = self.onset.log_gain;
+        if !(g.is_finite() && g > 0.0 && g <= 1e9) {
+            return Err(Error::bad_input("onset.log_gain", format!("{g} is outside (0, 1e9]")));
+        }
         let t = &self.tempo;
         if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0) {
             return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300 and memory_s > 0"));

@@ -9,6 +9,7 @@ pub mod decode;
 pub mod demo;
 pub mod downbeat;
 pub mod envelope;
+pub mod fast_ln;
 pub mod lfo;
 pub mod midi_truth;
 pub mod onset;

@@ -7,6 +7,7 @@
 //! is one hop plus the window's own delay; the reported onset time corrects for both (see
 //! [`OnsetDetector::time_offset_s`]).
 
+use super::fast_ln;
 use super::spectrum::Spectrum;
 use serde::{Deserialize, Serialize};
 
@@ -14,7 +15,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct OnsetConfig {
-    /// Gain inside the log compression `ln(1 + gain * |X|)`.
+    /// Gain inside the log compression `ln(1 + gain * |X|)` (0 < gain <= 1e9).
     pub log_gain: f32,
     /// Threshold = `floor + ratio * median(flux over the last median_window_s)`.
     pub threshold_ratio: f32,
@@ -179,8 +180,9 @@ impl OnsetDetector {
     pub fn process(&mut self, end_time: f64) -> FluxStep {
         let gain = self.cfg.log_gain;
         let mags = self.spectrum.compute();
+        // the argument is >= 1 (gain > 0 is validated): in fast_ln's range
         for (c, &m) in self.cur_log.iter_mut().zip(&mags[self.lo_bin..]) {
-            *c = (1.0 + gain * m).ln();
+            *c = fast_ln::ln(1.0 + gain * m);
         }
         // Difference against the spectrum two hops back, max-filtered over 3 bins (as in
         // SuperFlux): noise and vibrato wiggle from hop to hop and bin to bin, so they no
