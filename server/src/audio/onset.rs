@@ -82,6 +82,8 @@ pub struct OnsetDetector {
     /// Log spectra of the last two hops (ring of 2), the reference is the older one.
     prev_log: [Vec<f32>; 2],
     cur_log: Vec<f32>,
+    /// Per bin: the rectified rise of this hop over the reference (scratch).
+    rise: Vec<f32>,
     /// Ring of recent flux values for the median.
     recent: Vec<f32>,
     recent_pos: usize,
@@ -115,6 +117,7 @@ impl OnsetDetector {
             sample_rate,
             prev_log: [vec![0.0; bins], vec![0.0; bins]],
             cur_log: vec![0.0; bins],
+            rise: vec![0.0; bins],
             lo_bin: lo,
             recent: vec![0.0; med_len],
             recent_pos: 0,
@@ -189,23 +192,30 @@ impl OnsetDetector {
         // longer read as rises, while a real attack still rises in every bin.
         let reference = &self.prev_log[(self.hops % 2) as usize];
         let n = self.cur_log.len();
-        let mut flux = 0.0f32;
-        // reference max-filtered over k-1..=k+1 (edges clamp); the same order of max and
-        // of the additions as a plain loop over k, without its bounds checks
-        let mut add = |k_ref: f32, left: f32, right: f32, cur: f32| {
-            let d = cur - k_ref.max(left).max(right);
-            if d > 0.0 {
-                flux += d;
-            }
+        // rise[k] = max(cur[k] - max(ref[k-1..=k+1]), 0), edges clamped. Both spectra are
+        // logs of values >= 1 (finite, >= 0), so a plain comparison gives f32::max's value
+        // and the loop vectorises.
+        let mx = |a: f32, b: f32| if a > b { a } else { b };
+        let rise = |cur: f32, l: f32, c: f32, r: f32| {
+            let d = cur - mx(mx(c, l), r);
+            if d > 0.0 { d } else { 0.0 }
         };
+        let cur = &self.cur_log;
         if n == 1 {
-            add(reference[0], reference[0], reference[0], self.cur_log[0]);
+            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[0]);
         } else if n > 1 {
-            add(reference[0], reference[0], reference[1], self.cur_log[0]);
-            for (w, &cur) in reference.windows(3).zip(&self.cur_log[1..n - 1]) {
-                add(w[1], w[0], w[2], cur);
+            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[1]);
+            let inner = self.rise[1..n - 1].iter_mut().zip(&cur[1..n - 1]);
+            let refs = reference[..n - 2].iter().zip(&reference[1..n - 1]).zip(&reference[2..]);
+            for ((o, &c), ((&l, &m), &r)) in inner.zip(refs) {
+                *o = rise(c, l, m, r);
             }
-            add(reference[n - 1], reference[n - 2], reference[n - 1], self.cur_log[n - 1]);
+            self.rise[n - 1] = rise(cur[n - 1], reference[n - 2], reference[n - 1], reference[n - 1]);
+        }
+        // summed in bin order (adding the zeros changes nothing): the flux of a plain loop
+        let mut flux = 0.0f32;
+        for &d in &self.rise {
+            flux += d;
         }
         // The current spectrum replaces the older of the two stored ones.
         let slot = (self.hops % 2) as usize;
