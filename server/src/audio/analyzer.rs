@@ -449,10 +449,9 @@ impl Analyzer {
         let mags = self.spectrum.compute();
         self.bands.bands(mags, &mut frame.bands[..NUM_BANDS]);
         let mut raw = [0.0f32; 4];
-        for (g, &(a, b)) in self.group_bins.iter().enumerate() {
+        for (g, ss) in group_sums(mags, &self.group_bins).into_iter().enumerate() {
             // Sum of squared normalised magnitudes / 3 = mean square of the signal in the
             // band (a Hann-windowed sine spreads 1.5 A^2 over its bins; its power is A^2/2).
-            let ss: f32 = mags[a..b].iter().map(|m| m * m).sum();
             raw[g] = amp_to_unit((ss / 3.0).sqrt(), 0.0);
         }
         let mut lv = [0.0f32; 4];
@@ -531,6 +530,32 @@ impl Analyzer {
         self.next_frame_end = self.frame_boundary(self.frame_index + 1);
         frame
     }
+}
+
+/// Per band group, the sum of the squared magnitudes over its bins, added in bin order.
+///
+/// Each sum is a chain of dependent additions (~1500 of them per frame over the four groups,
+/// bound by the adder's latency). With the default groups, "all" is bass, mid and high
+/// end to end, so its chain is the bass sum continued over the mid and high bins, running
+/// beside their own chains: the same additions in the same order, half the latency.
+fn group_sums(mags: &[f32], bins: &[(usize, usize); 4]) -> [f32; 4] {
+    let [(a0, b0), (a1, b1), (a2, b2), (a3, b3)] = *bins;
+    if !(b0 == a1 && b1 == a2 && a3 == a0 && b3 == b2) {
+        return bins.map(|(a, b)| mags[a..b].iter().map(|m| m * m).sum());
+    }
+    let bass: f32 = mags[a0..b0].iter().map(|m| m * m).sum();
+    let (mut mid, mut high, mut all) = (-0.0f32, -0.0f32, bass);
+    for m in &mags[a1..b1] {
+        let q = m * m;
+        mid += q;
+        all += q;
+    }
+    for m in &mags[a2..b2] {
+        let q = m * m;
+        high += q;
+        all += q;
+    }
+    [bass, mid, high, all]
 }
 
 /// Stores `src`, the samples from stream position `total` on, into the power-of-two `ring`

@@ -52,8 +52,12 @@ pub struct Spectrum {
     packed: Vec<Complex32>,
     output: Vec<Complex32>,
     scratch: Vec<Complex32>,
-    /// `exp(-2 pi i k / n) / 2` for k = 1..(n/2 + 1)/2 (realfft's twiddles).
-    twiddles: Vec<Complex32>,
+    /// `exp(-2 pi i k / n) / 2` for k = 1..(n/2 + 1)/2 (realfft's twiddles), real and
+    /// imaginary parts apart.
+    tw_re: Vec<f32>,
+    tw_im: Vec<f32>,
+    /// Scratch: the paired bins' real and imaginary parts, one array each.
+    soa: [Vec<f32>; 4],
     mags: Vec<f32>,
     norm: f32,
 }
@@ -65,12 +69,13 @@ impl Spectrum {
         let fft = FftPlanner::<f32>::new().plan_fft_forward(half);
         let window = hann(n);
         let sum: f32 = window.iter().sum();
-        let twiddles = (1..(half + 1) / 2)
+        let twiddles: Vec<Complex32> = (1..(half + 1) / 2)
             .map(|k| {
                 let angle = -2f64 * std::f64::consts::PI / n as f64 * k as f64;
                 Complex32::new(angle.cos() as f32, angle.sin() as f32) * 0.5f32
             })
             .collect();
+        let pairs = twiddles.len();
         Spectrum {
             n,
             input: vec![0.0; n],
@@ -79,7 +84,9 @@ impl Spectrum {
             scratch: vec![Complex32::new(0.0, 0.0); fft.get_outofplace_scratch_len()],
             fft,
             window,
-            twiddles,
+            tw_re: twiddles.iter().map(|t| t.re).collect(),
+            tw_im: twiddles.iter().map(|t| t.im).collect(),
+            soa: std::array::from_fn(|_| vec![0.0; pairs]),
             mags: vec![0.0; half + 1],
             norm: 2.0 / sum,
         }
@@ -108,21 +115,30 @@ impl Spectrum {
         let first = self.output[0];
         self.mags[0] = mag(first.re + first.im, 0.0);
         self.mags[half] = mag(first.re - first.im, 0.0);
-        let pairs = self.twiddles.len();
-        let (out_lo, out_hi) = self.output.split_at(half - pairs);
-        let (mag_lo, mag_hi) = self.mags.split_at_mut(half - pairs);
-        let lo = out_lo[1..=pairs].iter().zip(mag_lo[1..=pairs].iter_mut());
-        let hi = out_hi.iter().rev().zip(mag_hi[..pairs].iter_mut().rev());
-        for ((tw, (x, mx)), (y, my)) in self.twiddles.iter().zip(lo).zip(hi) {
-            // bins k (x) and n/2 - k (y)
-            let sum = *x + *y;
-            let diff = *x - *y;
-            let half_sum_re = 0.5 * sum.re;
-            let half_diff_im = 0.5 * diff.im;
-            let tw_re = sum.im * tw.re + diff.re * tw.im;
-            let tw_im = sum.im * tw.im - diff.re * tw.re;
-            *mx = mag(half_sum_re + tw_re, half_diff_im + tw_im);
-            *my = mag(half_sum_re - tw_re, tw_im - half_diff_im);
+        // Bins k = 1..=pairs pair with n/2 - k. Gathered into plain arrays first so that the
+        // arithmetic below runs four pairs at a time.
+        let pairs = self.tw_re.len();
+        let [xr, xi, yr, yi] = &mut self.soa;
+        let xs = self.output[1..=pairs].iter();
+        let ys = self.output[half - pairs..half].iter().rev();
+        for ((x, y), ((xr, xi), (yr, yi))) in xs.zip(ys).zip(xr.iter_mut().zip(xi.iter_mut()).zip(yr.iter_mut().zip(yi.iter_mut()))) {
+            (*xr, *xi, *yr, *yi) = (x.re, x.im, y.re, y.im);
+        }
+        let (twr, twi) = (&self.tw_re, &self.tw_im);
+        for k in 0..pairs {
+            let (sum_re, sum_im) = (xr[k] + yr[k], xi[k] + yi[k]);
+            let (diff_re, diff_im) = (xr[k] - yr[k], xi[k] - yi[k]);
+            let half_sum_re = 0.5 * sum_re;
+            let half_diff_im = 0.5 * diff_im;
+            let tw_re = sum_im * twr[k] + diff_re * twi[k];
+            let tw_im = sum_im * twi[k] - diff_re * twr[k];
+            // results overwrite the inputs: bin k into xr, bin n/2 - k into yr
+            xr[k] = mag(half_sum_re + tw_re, half_diff_im + tw_im);
+            yr[k] = mag(half_sum_re - tw_re, tw_im - half_diff_im);
+        }
+        self.mags[1..=pairs].copy_from_slice(xr);
+        for (m, y) in self.mags[half - pairs..half].iter_mut().rev().zip(yr.iter()) {
+            *m = *y;
         }
         if half % 2 == 0 && half >= 2 {
             // the centre bin n/4 is its own partner: conjugated, same magnitude
