@@ -405,21 +405,19 @@ impl Analyzer {
         self.boundaries(out);
     }
 
-    /// Copies the newest `dst.len()` mono samples (oldest first) out of the ring: at most two
-    /// slices (the ring's length is a power of two of at least `dst.len()`).
-    fn copy_recent(ring: &[f32], total: u64, dst: &mut [f32]) {
-        let n = dst.len();
+    /// The newest `n` mono samples, oldest first, as the ring's two pieces (the ring's length
+    /// is a power of two of at least `n`).
+    fn recent(ring: &[f32], total: u64, n: usize) -> (&[f32], &[f32]) {
         let start = (total as usize).wrapping_sub(n) & (ring.len() - 1);
         let first = n.min(ring.len() - start);
-        dst[..first].copy_from_slice(&ring[start..start + first]);
-        dst[first..].copy_from_slice(&ring[..n - first]);
+        (&ring[start..start + first], &ring[..n - first])
     }
 
     fn onset_hop(&mut self) {
         self.next_hop_end += self.onset.hop() as u64;
-        Self::copy_recent(&self.ring, self.total, self.onset.input_mut());
         let now = self.total as f64 / self.sample_rate as f64;
-        let step = self.onset.process(now);
+        let (older, newer) = Self::recent(&self.ring, self.total, self.onset.window());
+        let step = self.onset.process(older, newer, now);
         if let Some(o) = step.onset {
             self.acc.onsets.push(o.time);
         }
@@ -445,8 +443,8 @@ impl Analyzer {
         let mut frame = ParamFrame::silent(k as f64 / self.cfg.fps as f64);
         frame.index = k;
 
-        Self::copy_recent(&self.ring, self.total, self.spectrum.input_mut());
-        let mags = self.spectrum.compute();
+        let (older, newer) = Self::recent(&self.ring, self.total, self.spectrum.size());
+        let mags = self.spectrum.compute_from(older, newer);
         self.bands.bands(mags, &mut frame.bands[..NUM_BANDS]);
         let mut raw = [0.0f32; 4];
         for (g, ss) in group_sums(mags, &self.group_bins).into_iter().enumerate() {
@@ -579,14 +577,32 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
         out.iter_mut().for_each(|v| *v = 0.0);
         return;
     }
+    let louder = |s: f32, best: f32| if s.abs() > best.abs() { s } else { best };
+    if m >= p {
+        // Every slice holds `len` or `len + 1` samples: scan `len` of them, then the extra one
+        // where there is one, so the loop's trip count is the same for every point (a slice
+        // length that alternated between 5 and 6 mispredicted its loop exit every few points).
+        // Same scan, same result as the general loop below: the first loudest sample.
+        let len = m / p;
+        for (i, o) in out.iter_mut().enumerate() {
+            let a = i * m / p;
+            let b = (i + 1) * m / p;
+            let mut best = samples[a];
+            for &s in &samples[a + 1..a + len] {
+                best = louder(s, best);
+            }
+            let extra = samples[(a + len).min(m - 1)];
+            best = if b - a > len { louder(extra, best) } else { best };
+            *o = best.clamp(-1.0, 1.0);
+        }
+        return;
+    }
     for (i, o) in out.iter_mut().enumerate() {
         let a = i * m / p;
         let b = ((i + 1) * m / p).max(a + 1).min(m);
         let mut best = samples[a.min(m - 1)];
         for &s in &samples[a.min(m - 1)..b] {
-            if s.abs() > best.abs() {
-                best = s;
-            }
+            best = louder(s, best);
         }
         *o = best.clamp(-1.0, 1.0);
     }

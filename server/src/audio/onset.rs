@@ -159,11 +159,6 @@ impl OnsetDetector {
         &self.cur_log
     }
 
-    /// Buffer to fill with the newest `window()` mono samples before [`OnsetDetector::process`].
-    pub fn input_mut(&mut self) -> &mut [f32] {
-        self.spectrum.input_mut()
-    }
-
     /// Replaces one occurrence of `old` in the sorted `v` by `new`, keeping it sorted: the
     /// elements between the two positions shift by one.
     fn replace_sorted(v: &mut [f32], old: f32, new: f32) {
@@ -179,10 +174,12 @@ impl OnsetDetector {
         }
     }
 
-    /// Processes one hop whose window ends at `end_time` seconds (the time of its last sample + 1).
-    pub fn process(&mut self, end_time: f64) -> FluxStep {
+    /// Processes one hop: its window is the newest `window()` mono samples, `older` then
+    /// `newer` (the two halves of a ring buffer), and ends at `end_time` seconds (the time of
+    /// its last sample + 1).
+    pub fn process(&mut self, older: &[f32], newer: &[f32], end_time: f64) -> FluxStep {
         let gain = self.cfg.log_gain;
-        let mags = self.spectrum.compute();
+        let mags = self.spectrum.compute_from(older, newer);
         // the argument is >= 1 (gain > 0 is validated): in fast_ln's range
         for (c, &m) in self.cur_log.iter_mut().zip(&mags[self.lo_bin..]) {
             *c = fast_ln::ln(1.0 + gain * m);

@@ -103,10 +103,37 @@ impl Spectrum {
 
     /// Windows the input buffer, transforms it and returns `n/2 + 1` normalised magnitudes.
     pub fn compute(&mut self) -> &[f32] {
+        let input = std::mem::take(&mut self.input);
+        self.compute_from(&input, &[]);
+        self.input = input;
+        &self.mags
+    }
+
+    /// [`Spectrum::compute`] of the `n` samples `older` followed by `newer` (the two halves of
+    /// a ring buffer), read in place: the window is applied while packing, with no copy first.
+    /// Lengths that do not add up to `n` give zero magnitudes.
+    pub fn compute_from(&mut self, older: &[f32], newer: &[f32]) -> &[f32] {
         let half = self.n / 2;
-        for ((p, x), w) in self.packed.iter_mut().zip(self.input.chunks_exact(2)).zip(self.window.chunks_exact(2)) {
-            *p = Complex32::new(x[0] * w[0], x[1] * w[1]);
+        if older.len() + newer.len() != self.n {
+            self.mags.iter_mut().for_each(|m| *m = 0.0);
+            return &self.mags;
         }
+        let (w_old, w_new) = self.window.split_at(older.len());
+        let (p_old, mut p_new) = self.packed.split_at_mut(older.len() / 2);
+        let pack = |p: &mut [Complex32], x: &[f32], w: &[f32]| {
+            for ((p, x), w) in p.iter_mut().zip(x.chunks_exact(2)).zip(w.chunks_exact(2)) {
+                *p = Complex32::new(x[0] * w[0], x[1] * w[1]);
+            }
+        };
+        pack(p_old, older, w_old);
+        let (mut newer, mut w_new) = (newer, w_new);
+        if older.len() % 2 == 1 {
+            // the pair that straddles the two halves
+            let last = older.len() - 1;
+            p_new[0] = Complex32::new(older[last] * w_old[last], newer[0] * w_new[0]);
+            (p_new, newer, w_new) = (&mut p_new[1..], &newer[1..], &w_new[1..]);
+        }
+        pack(p_new, newer, w_new);
         self.fft.process_outofplace_with_scratch(&mut self.packed, &mut self.output, &mut self.scratch);
         let norm = self.norm;
         // sqrt of the squared norm: Complex::norm goes through libm's hypot, which was 12% of
