@@ -233,7 +233,8 @@ impl BandMap {
     pub fn band_amp(&self, mags: &[f32], b: usize) -> f32 {
         let (first, last) = self.ranges[b];
         if first < last && last <= mags.len() {
-            mags[first..last].iter().fold(0.0f32, |m, v| m.max(*v))
+            // in lanes: the same maximum, without a chain of dependent comparisons
+            super::lanes::max_from_zero(&mags[first..last])
         } else {
             let c = self.centre_bin[b];
             let i = c.floor() as usize;
