@@ -530,29 +530,14 @@ impl Analyzer {
     }
 }
 
-/// Per band group, the sum of the squared magnitudes over its bins, added in bin order.
-///
-/// Each sum is a chain of dependent additions (~1500 of them per frame over the four groups,
-/// bound by the adder's latency). With the default groups, "all" is bass, mid and high
-/// end to end, so its chain is the bass sum continued over the mid and high bins, running
-/// beside their own chains: the same additions in the same order, half the latency.
+/// Per band group, the sum of the squared magnitudes over its bins (in lanes, see
+/// [`super::lanes`]). With the default groups "all" is bass, mid and high end to end, so its
+/// sum is theirs.
 fn group_sums(mags: &[f32], bins: &[(usize, usize); 4]) -> [f32; 4] {
     let [(a0, b0), (a1, b1), (a2, b2), (a3, b3)] = *bins;
-    if !(b0 == a1 && b1 == a2 && a3 == a0 && b3 == b2) {
-        return bins.map(|(a, b)| mags[a..b].iter().map(|m| m * m).sum());
-    }
-    let bass: f32 = mags[a0..b0].iter().map(|m| m * m).sum();
-    let (mut mid, mut high, mut all) = (-0.0f32, -0.0f32, bass);
-    for m in &mags[a1..b1] {
-        let q = m * m;
-        mid += q;
-        all += q;
-    }
-    for m in &mags[a2..b2] {
-        let q = m * m;
-        high += q;
-        all += q;
-    }
+    let ss = |a: usize, b: usize| super::lanes::sum_squares(&mags[a..b]);
+    let (bass, mid, high) = (ss(a0, b0), ss(a1, b1), ss(a2, b2));
+    let all = if b0 == a1 && b1 == a2 && a3 == a0 && b3 == b2 { bass + mid + high } else { ss(a3, b3) };
     [bass, mid, high, all]
 }
 

@@ -209,11 +209,8 @@ impl OnsetDetector {
             }
             self.rise[n - 1] = rise(cur[n - 1], reference[n - 2], reference[n - 1], reference[n - 1]);
         }
-        // summed in bin order (adding the zeros changes nothing): the flux of a plain loop
-        let mut flux = 0.0f32;
-        for &d in &self.rise {
-            flux += d;
-        }
+        // summed in eight lanes (an in-order sum of ~370 values was one long dependency chain)
+        let mut flux = super::lanes::sum(&self.rise);
         // The current spectrum replaces the older of the two stored ones.
         let slot = (self.hops % 2) as usize;
         self.prev_log[slot].copy_from_slice(&self.cur_log);
