@@ -113,7 +113,9 @@ impl AnalyzerConfig {
 
 /// Per-frame accumulators, reset after each frame.
 struct FrameAcc {
-    sum_sq: [f64; 2],
+    /// Sums of squares of the left and right samples, each in [`SQ_LANES`] lanes by the
+    /// sample's stream position mod 4 (so the sums do not depend on how the input was chunked).
+    sum_sq: [[f64; SQ_LANES]; 2],
     wave: Vec<f32>,
     onsets: Vec<f64>,
     onset_strength: f32,
@@ -195,7 +197,7 @@ impl Analyzer {
             frame_start: 0,
             next_frame_end: 0,
             acc: FrameAcc {
-                sum_sq: [0.0; 2],
+                sum_sq: [[0.0; SQ_LANES]; 2],
                 wave: Vec::with_capacity(max_frame),
                 onsets: Vec::new(),
                 onset_strength: 0.0,
@@ -290,38 +292,29 @@ impl Analyzer {
     /// Mixes, sanitises and stores a run of whole sample frames that crosses no boundary.
     fn mix_run(&mut self, run: &[f32]) {
         // Almost every run is clean (finite, within the limit): then mono and stereo skip the
-        // per-sample checks and go through straight loops. Same values and the same additions
-        // in the same order as the sample-at-a-time path below.
+        // per-sample checks and go through straight loops, with the same values as the
+        // sample-at-a-time path below.
         let clean = run.iter().fold(true, |ok, x| ok & (x.abs() <= SAMPLE_LIMIT));
         if clean && self.channels <= 2 {
             let start = self.acc.wave.len();
-            let [mut s0, mut s1] = self.acc.sum_sq;
             if self.channels == 1 {
                 self.acc.wave.extend_from_slice(run);
-                for &x in run {
-                    s0 += (x as f64) * (x as f64);
-                }
-                s1 = s0;
             } else {
                 self.acc.wave.extend(run.chunks_exact(2).map(|f| (f[0] + f[1]) * 0.5));
-                for f in run.chunks_exact(2) {
-                    s0 += (f[0] as f64) * (f[0] as f64);
-                    s1 += (f[1] as f64) * (f[1] as f64);
-                }
             }
-            self.acc.sum_sq = [s0, s1];
+            add_squares(&mut self.acc.sum_sq, self.total, run, self.channels as usize);
             ring_write(&mut self.ring, self.total, &self.acc.wave[start..]);
             self.total += (self.acc.wave.len() - start) as u64;
             return;
         }
         let mask = self.ring.len() - 1;
-        // the same additions in the same order as one sample at a time
-        let [mut s0, mut s1] = self.acc.sum_sq;
+        let mut sq = self.acc.sum_sq;
         let mut store = |a: &mut Self, l: f32, r: f32, mono: f32| {
+            let lane = (a.total % SQ_LANES as u64) as usize;
             a.ring[(a.total as usize) & mask] = mono;
             a.total += 1;
-            s0 += (l as f64) * (l as f64);
-            s1 += (r as f64) * (r as f64);
+            sq[0][lane] += (l as f64) * (l as f64);
+            sq[1][lane] += (r as f64) * (r as f64);
             a.acc.wave.push(mono);
         };
         match self.channels {
@@ -344,7 +337,7 @@ impl Analyzer {
                 }
             }
         }
-        self.acc.sum_sq = [s0, s1];
+        self.acc.sum_sq = sq;
     }
 
     /// Runs the onset hop and emits the frame whose boundary the stream has just reached.
@@ -464,7 +457,8 @@ impl Analyzer {
         frame.hits = Groups::from_array(hv);
         frame.hit_integrals = Groups::from_array(hi);
         for c in 0..2 {
-            let rms = (self.acc.sum_sq[c] / n.max(1) as f64).sqrt() as f32;
+            let q = &self.acc.sum_sq[c];
+            let rms = (((q[0] + q[1]) + (q[2] + q[3])) / n.max(1) as f64).sqrt() as f32;
             frame.stereo[c] = self.stereo[c].step(amp_to_unit(rms, 0.0), dt);
         }
         fill_waveform(&self.acc.wave, &mut frame.waveform[..WAVEFORM_POINTS]);
@@ -520,7 +514,7 @@ impl Analyzer {
             frame.lfos.insert(s.name.clone(), lfo::sequencer_env(s, since));
         }
 
-        self.acc.sum_sq = [0.0; 2];
+        self.acc.sum_sq = [[0.0; SQ_LANES]; 2];
         self.acc.wave.clear();
         self.acc.onset_strength = 0.0;
         self.frame_index += 1;
@@ -539,6 +533,38 @@ fn group_sums(mags: &[f32], bins: &[(usize, usize); 4]) -> [f32; 4] {
     let (bass, mid, high) = (ss(a0, b0), ss(a1, b1), ss(a2, b2));
     let all = if b0 == a1 && b1 == a2 && a3 == a0 && b3 == b2 { bass + mid + high } else { ss(a3, b3) };
     [bass, mid, high, all]
+}
+
+/// Lanes of the per-frame sums of squares (one long chain of dependent f64 additions per
+/// channel was the latency bound of the sample loop).
+const SQ_LANES: usize = 4;
+
+/// Adds the squares of a clean mono (`ch` 1) or stereo (`ch` 2) run starting at stream
+/// position `t0` to the lanes, sample `t` into lane `t mod 4`.
+fn add_squares(sq: &mut [[f64; SQ_LANES]; 2], t0: u64, run: &[f32], ch: usize) {
+    let frames = run.len() / ch;
+    let sqr = |x: f32| (x as f64) * (x as f64);
+    let one = |sq: &mut [[f64; SQ_LANES]; 2], t: u64, f: &[f32]| {
+        let lane = (t % SQ_LANES as u64) as usize;
+        sq[0][lane] += sqr(f[0]);
+        sq[1][lane] += sqr(f[ch - 1]);
+    };
+    let head = ((SQ_LANES - (t0 % SQ_LANES as u64) as usize) % SQ_LANES).min(frames);
+    for j in 0..head {
+        one(sq, t0 + j as u64, &run[j * ch..(j + 1) * ch]);
+    }
+    let body_frames = (frames - head) / SQ_LANES * SQ_LANES;
+    let body = &run[head * ch..(head + body_frames) * ch];
+    let [left, right] = sq;
+    for c in body.chunks_exact(SQ_LANES * ch) {
+        for l in 0..SQ_LANES {
+            left[l] += sqr(c[l * ch]);
+            right[l] += sqr(c[l * ch + ch - 1]);
+        }
+    }
+    for j in head + body_frames..frames {
+        one(sq, t0 + j as u64, &run[j * ch..(j + 1) * ch]);
+    }
 }
 
 /// Stores `src`, the samples from stream position `total` on, into the power-of-two `ring`
