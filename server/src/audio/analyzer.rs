@@ -595,7 +595,7 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
         // length that alternated between 5 and 6 mispredicted its loop exit every few points).
         // Same scan, same result as the general loop below: the first loudest sample.
         let len = m / p;
-        for (i, o) in out.iter_mut().enumerate() {
+        let point = |i: usize| {
             let a = i * m / p;
             let b = (i + 1) * m / p;
             let mut best = samples[a];
@@ -604,7 +604,30 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
             }
             let extra = samples[(a + len).min(m - 1)];
             best = if b - a > len { louder(extra, best) } else { best };
-            *o = best.clamp(-1.0, 1.0);
+            best.clamp(-1.0, 1.0)
+        };
+        // four points side by side (the same scan per point, in lanes that vectorise)
+        let mut quads = out.chunks_exact_mut(4);
+        let mut i0 = 0;
+        for q in &mut quads {
+            let a: [usize; 4] = std::array::from_fn(|k| (i0 + k) * m / p);
+            let b: [usize; 4] = std::array::from_fn(|k| (i0 + k + 1) * m / p);
+            let mut best: [f32; 4] = std::array::from_fn(|k| samples[a[k]]);
+            for j in 1..len {
+                let s: [f32; 4] = std::array::from_fn(|k| samples[a[k] + j]);
+                for k in 0..4 {
+                    best[k] = louder(s[k], best[k]);
+                }
+            }
+            let extra: [f32; 4] = std::array::from_fn(|k| samples[(a[k] + len).min(m - 1)]);
+            for k in 0..4 {
+                best[k] = if b[k] - a[k] > len { louder(extra[k], best[k]) } else { best[k] };
+                q[k] = best[k].clamp(-1.0, 1.0);
+            }
+            i0 += 4;
+        }
+        for (k, o) in quads.into_remainder().iter_mut().enumerate() {
+            *o = point(i0 + k);
         }
         return;
     }
