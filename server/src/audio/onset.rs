@@ -249,3 +249,30 @@ impl OnsetDetector {
         FluxStep { flux, above: (flux - thr).max(0.0), onset }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn sorted_window_median_equals_select_on_the_ring_every_hop() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for len in [3usize, 4, 52, 53] {
+            let mut ring = vec![0.0f32; len];
+            let mut sorted = vec![0.0f32; len];
+            for i in 0..2000 {
+                // repeated values and zeros too, as real flux has
+                let x = if i % 7 == 0 { 0.0 } else { (rng.random_range(0..50) as f32) * 0.125 };
+                let old = std::mem::replace(&mut ring[i % len], x);
+                OnsetDetector::replace_sorted(&mut sorted, old, x);
+                let mut want = ring.clone();
+                want.sort_by(|a, b| a.total_cmp(b));
+                assert_eq!(sorted, want, "len {len} step {i}");
+                let mut sel = ring.clone();
+                let (_, m, _) = sel.select_nth_unstable_by(len / 2, |a, b| a.total_cmp(b));
+                assert_eq!(sorted[len / 2], *m);
+            }
+        }
+    }
+}

@@ -288,6 +288,22 @@ mod tests {
     }
 
     #[test]
+    fn ring_halves_at_any_split_give_the_same_magnitudes_as_one_buffer() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for &n in &[256usize, 1024] {
+            let x: Vec<f32> = (0..n).map(|_| rng.random_range(-1.0f32..1.0)).collect();
+            let mut s = Spectrum::new(n);
+            s.input_mut().copy_from_slice(&x);
+            let want = s.compute().to_vec();
+            for split in [0, 1, 2, 3, n / 2 - 1, n / 2, n - 1, n] {
+                let got = s.compute_from(&x[..split], &x[split..]).to_vec();
+                assert_eq!(got, want, "n {n} split {split}");
+            }
+            assert!(s.compute_from(&x[..10], &[]).iter().all(|m| *m == 0.0), "wrong length gives zeros");
+        }
+    }
+
+    #[test]
     fn bin_centred_sine_reads_its_amplitude() {
         let n = 2048;
         let mut s = Spectrum::new(n);

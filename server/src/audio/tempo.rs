@@ -302,3 +302,31 @@ impl TempoEstimator {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn precomputed_candidates_score_bit_for_bit_like_the_direct_formula() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for rate in [172.265625f64, 86.1328125, 187.5] {
+            let mut t = TempoEstimator::new(rate, TempoConfig::default());
+            // a pulse train with noise, long enough for several estimates
+            for n in 0..(6.0 * rate) as usize {
+                let pulse = if n % 40 == 0 { 1.0 } else { 0.0 };
+                t.push(pulse + rng.random_range(0.0f32..0.2));
+            }
+            assert!(t.bpm.is_some(), "rate {rate}: no estimate");
+            let (lo, hi) = t.search_range();
+            let mut checked = 0;
+            for c in t.coarse.iter().chain(t.refine.iter()) {
+                assert!(c.bpm >= lo && c.bpm <= hi);
+                assert_eq!(TempoEstimator::score_of(&t.smooth, c).to_bits(), t.score(c.bpm).to_bits(), "{} BPM", c.bpm);
+                checked += 1;
+            }
+            assert!(checked > 300, "only {checked} candidates");
+        }
+    }
+}
