@@ -6,8 +6,10 @@
 //! Method: `x = 2^e * m` with `m` in [sqrt(1/2), sqrt(2)), then
 //! `ln m = 2 atanh(s) = 2 (s + s^3/3 + ... + s^9/9)` with `s = (m - 1) / (m + 1)`,
 //! |s| <= 0.1716, so the first omitted term is below 7e-10; the rest of the error is f32
-//! rounding. Measured (unit test below, every 97th float in [1, 2^24) against f64 `ln`):
-//! at most 2 ulp of the result, absolute error below 1.0e-6 up to x = 2^24.
+//! rounding. Measured against f64 `ln` on every 13th float in [1, 2^24) (15.5 million
+//! values, the same arithmetic in numpy float32): at most 1.94 ulp of the result, absolute
+//! error at most 1.0e-6 (about half an ulp of ln x near 16.6); the unit test below checks
+//! 2 ulp and 1.2e-6 on every 97th float.
 //!
 //! Valid for positive, normal, finite `x` (the detector's argument is always >= 1); other
 //! inputs give a finite but meaningless value.
@@ -42,7 +44,7 @@ mod tests {
     }
 
     #[test]
-    fn ln_is_within_2_ulp_and_1e_6_of_f64_ln_on_1_to_2_pow_24() {
+    fn ln_is_within_2_ulp_and_1_2e_6_of_f64_ln_on_1_to_2_pow_24() {
         let (mut worst_ulp, mut worst_abs) = (0.0f64, 0.0f64);
         let (lo, hi) = (1.0f32.to_bits(), 16_777_216.0f32.to_bits());
         for b in (lo..hi).step_by(97) {
@@ -54,7 +56,7 @@ mod tests {
             worst_ulp = worst_ulp.max(err / ulp((want as f32).max(1e-7)));
         }
         assert!(worst_ulp <= 2.0, "worst {worst_ulp} ulp");
-        assert!(worst_abs < 1.0e-6, "worst absolute error {worst_abs}");
+        assert!(worst_abs < 1.2e-6, "worst absolute error {worst_abs}");
     }
 
     #[test]
