@@ -595,9 +595,7 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
         // length that alternated between 5 and 6 mispredicted its loop exit every few points).
         // Same scan, same result as the general loop below: the first loudest sample.
         let len = m / p;
-        let point = |i: usize| {
-            let a = i * m / p;
-            let b = (i + 1) * m / p;
+        let point = |a: usize, b: usize| {
             let mut best = samples[a];
             for &s in &samples[a + 1..a + len] {
                 best = louder(s, best);
@@ -606,12 +604,29 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
             best = if b - a > len { louder(extra, best) } else { best };
             best.clamp(-1.0, 1.0)
         };
+        // Slice boundaries i m / p stepped exactly by quotient and remainder: two 64-bit
+        // divides per point (256 per frame) cost more than the scan itself.
+        let (dq, dr) = (m / p, m % p);
+        let (mut q, mut r) = (0usize, 0usize);
+        let mut next = move || {
+            q += dq;
+            r += dr;
+            if r >= p {
+                r -= p;
+                q += 1;
+            }
+            q
+        };
         // four points side by side (the same scan per point, in lanes that vectorise)
         let mut quads = out.chunks_exact_mut(4);
-        let mut i0 = 0;
-        for q in &mut quads {
-            let a: [usize; 4] = std::array::from_fn(|k| (i0 + k) * m / p);
-            let b: [usize; 4] = std::array::from_fn(|k| (i0 + k + 1) * m / p);
+        let mut start = 0;
+        for quad in &mut quads {
+            let mut bounds = [start; 5];
+            for k in 1..5 {
+                bounds[k] = next();
+            }
+            start = bounds[4];
+            let a: [usize; 4] = std::array::from_fn(|k| bounds[k]);
             let mut best: [f32; 4] = std::array::from_fn(|k| samples[a[k]]);
             for j in 1..len {
                 let s: [f32; 4] = std::array::from_fn(|k| samples[a[k] + j]);
@@ -621,13 +636,14 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
             }
             let extra: [f32; 4] = std::array::from_fn(|k| samples[(a[k] + len).min(m - 1)]);
             for k in 0..4 {
-                best[k] = if b[k] - a[k] > len { louder(extra[k], best[k]) } else { best[k] };
-                q[k] = best[k].clamp(-1.0, 1.0);
+                best[k] = if bounds[k + 1] - a[k] > len { louder(extra[k], best[k]) } else { best[k] };
+                quad[k] = best[k].clamp(-1.0, 1.0);
             }
-            i0 += 4;
         }
-        for (k, o) in quads.into_remainder().iter_mut().enumerate() {
-            *o = point(i0 + k);
+        for o in quads.into_remainder() {
+            let b = next();
+            *o = point(start, b);
+            start = b;
         }
         return;
     }

@@ -168,12 +168,16 @@ impl BeatTracker {
         let grid_q = self.last_beat.map(|lb| (t_newest - lb).rem_euclid(p * self.hop_s) / self.hop_s);
         let (c, w) = (self.cfg.continuity as f64, self.cfg.continuity_width as f64);
         for q in 0..cands {
-            let a = self.scores[(q + cands - 1) % cands];
-            let b = self.scores[(q + 1) % cands];
+            // circular neighbours without a divide each
+            let a = self.scores[if q == 0 { cands - 1 } else { q - 1 }];
+            let b = self.scores[if q + 1 == cands { 0 } else { q + 1 }];
             let mut s = a + 2.0 * self.scores[q] + b;
             if let (Some(g), true) = (grid_q, c > 0.0) {
                 // circular distance in periods between this candidate and the grid
-                let d = ((q as f64 - g) / p).rem_euclid(1.0);
+                // x - floor(x): rem_euclid(1.0)'s value without its fmod call (the same real
+                // number rounded once; only a zero's sign can differ, and d only enters squared)
+                let x = (q as f64 - g) / p;
+                let d = x - x.floor();
                 let d = d.min(1.0 - d);
                 s *= 1.0 - c * (1.0 - (-0.5 * (d / w).powi(2)).exp());
             }
