@@ -12,8 +12,6 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The phase profile is recomputed every this many onset hops (~23 ms at 44.1 kHz).
-const ANCHOR_EVERY_HOPS: u32 = 4;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -29,11 +27,14 @@ pub struct BeatConfig {
     /// keeps a syncopated passage from flipping the beat back and forth. 0 = no inertia.
     pub continuity: f32,
     pub continuity_width: f32,
+    /// The phase profile is recomputed every this many onset hops (8: ~46 ms at 44.1 kHz,
+    /// six or more refreshes per beat up to 200 BPM; 4 gave the same scores on the ten songs).
+    pub anchor_every_hops: u32,
 }
 
 impl Default for BeatConfig {
     fn default() -> Self {
-        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1 }
+        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1, anchor_every_hops: 8 }
     }
 }
 
@@ -95,7 +96,7 @@ impl BeatTracker {
         // The phase profile costs ~P x profile_beats reads: refresh it every few hops and
         // check the cached grid against the clock on every hop.
         self.since_update += 1;
-        if self.since_update >= ANCHOR_EVERY_HOPS {
+        if self.since_update >= self.cfg.anchor_every_hops.max(1) {
             self.since_update = 0;
             self.anchor = self.find_anchor(period / self.hop_s);
         }
