@@ -150,6 +150,7 @@ impl TempoEstimator {
     }
 
     /// [`Self::score`] of a precomputed candidate: the same operations in the same order.
+    #[inline(always)]
     fn score_of(smooth: &[f64], c: &Candidate) -> f64 {
         let mut s = 0.0;
         for t in &c.taps {
