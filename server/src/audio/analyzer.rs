@@ -94,6 +94,10 @@ impl AnalyzerConfig {
         if times.iter().any(|t| !t.is_finite() || *t < 0.0) {
             return Err(Error::bad_input("envelope times", "must be finite and >= 0"));
         }
+        let g = self.onset.log_gain;
+        if !(g.is_finite() && g > 0.0 && g <= 1e9) {
+            return Err(Error::bad_input("onset.log_gain", format!("{g} is outside (0, 1e9]")));
+        }
         let t = &self.tempo;
         if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0) {
             return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300 and memory_s > 0"));
@@ -109,7 +113,9 @@ impl AnalyzerConfig {
 
 /// Per-frame accumulators, reset after each frame.
 struct FrameAcc {
-    sum_sq: [f64; 2],
+    /// Sums of squares of the left and right samples, each in [`SQ_LANES`] lanes by the
+    /// sample's stream position mod 4 (so the sums do not depend on how the input was chunked).
+    sum_sq: [[f64; SQ_LANES]; 2],
     wave: Vec<f32>,
     onsets: Vec<f64>,
     onset_strength: f32,
@@ -191,7 +197,7 @@ impl Analyzer {
             frame_start: 0,
             next_frame_end: 0,
             acc: FrameAcc {
-                sum_sq: [0.0; 2],
+                sum_sq: [[0.0; SQ_LANES]; 2],
                 wave: Vec::with_capacity(max_frame),
                 onsets: Vec::new(),
                 onset_strength: 0.0,
@@ -285,14 +291,30 @@ impl Analyzer {
 
     /// Mixes, sanitises and stores a run of whole sample frames that crosses no boundary.
     fn mix_run(&mut self, run: &[f32]) {
+        // Almost every run is clean (finite, within the limit): then mono and stereo skip the
+        // per-sample checks and go through straight loops, with the same values as the
+        // sample-at-a-time path below.
+        let clean = run.iter().fold(true, |ok, x| ok & (x.abs() <= SAMPLE_LIMIT));
+        if clean && self.channels <= 2 {
+            let start = self.acc.wave.len();
+            if self.channels == 1 {
+                self.acc.wave.extend_from_slice(run);
+            } else {
+                self.acc.wave.extend(run.chunks_exact(2).map(|f| (f[0] + f[1]) * 0.5));
+            }
+            add_squares(&mut self.acc.sum_sq, self.total, run, self.channels as usize);
+            ring_write(&mut self.ring, self.total, &self.acc.wave[start..]);
+            self.total += (self.acc.wave.len() - start) as u64;
+            return;
+        }
         let mask = self.ring.len() - 1;
-        // the same additions in the same order as one sample at a time
-        let [mut s0, mut s1] = self.acc.sum_sq;
+        let mut sq = self.acc.sum_sq;
         let mut store = |a: &mut Self, l: f32, r: f32, mono: f32| {
+            let lane = (a.total % SQ_LANES as u64) as usize;
             a.ring[(a.total as usize) & mask] = mono;
             a.total += 1;
-            s0 += (l as f64) * (l as f64);
-            s1 += (r as f64) * (r as f64);
+            sq[0][lane] += (l as f64) * (l as f64);
+            sq[1][lane] += (r as f64) * (r as f64);
             a.acc.wave.push(mono);
         };
         match self.channels {
@@ -315,7 +337,7 @@ impl Analyzer {
                 }
             }
         }
-        self.acc.sum_sq = [s0, s1];
+        self.acc.sum_sq = sq;
     }
 
     /// Runs the onset hop and emits the frame whose boundary the stream has just reached.
@@ -376,21 +398,19 @@ impl Analyzer {
         self.boundaries(out);
     }
 
-    /// Copies the newest `dst.len()` mono samples (oldest first) out of the ring.
-    fn copy_recent(ring: &[f32], total: u64, dst: &mut [f32]) {
-        let n = dst.len();
-        let mask = ring.len() - 1;
-        let start = total as usize + ring.len() - n;
-        for (i, d) in dst.iter_mut().enumerate() {
-            *d = ring[(start + i) & mask];
-        }
+    /// The newest `n` mono samples, oldest first, as the ring's two pieces (the ring's length
+    /// is a power of two of at least `n`).
+    fn recent(ring: &[f32], total: u64, n: usize) -> (&[f32], &[f32]) {
+        let start = (total as usize).wrapping_sub(n) & (ring.len() - 1);
+        let first = n.min(ring.len() - start);
+        (&ring[start..start + first], &ring[..n - first])
     }
 
     fn onset_hop(&mut self) {
         self.next_hop_end += self.onset.hop() as u64;
-        Self::copy_recent(&self.ring, self.total, self.onset.input_mut());
         let now = self.total as f64 / self.sample_rate as f64;
-        let step = self.onset.process(now);
+        let (older, newer) = Self::recent(&self.ring, self.total, self.onset.window());
+        let step = self.onset.process(older, newer, now);
         if let Some(o) = step.onset {
             self.acc.onsets.push(o.time);
         }
@@ -416,14 +436,13 @@ impl Analyzer {
         let mut frame = ParamFrame::silent(k as f64 / self.cfg.fps as f64);
         frame.index = k;
 
-        Self::copy_recent(&self.ring, self.total, self.spectrum.input_mut());
-        let mags = self.spectrum.compute();
+        let (older, newer) = Self::recent(&self.ring, self.total, self.spectrum.size());
+        let mags = self.spectrum.compute_from(older, newer);
         self.bands.bands(mags, &mut frame.bands[..NUM_BANDS]);
         let mut raw = [0.0f32; 4];
-        for (g, &(a, b)) in self.group_bins.iter().enumerate() {
+        for (g, ss) in group_sums(mags, &self.group_bins).into_iter().enumerate() {
             // Sum of squared normalised magnitudes / 3 = mean square of the signal in the
             // band (a Hann-windowed sine spreads 1.5 A^2 over its bins; its power is A^2/2).
-            let ss: f32 = mags[a..b].iter().map(|m| m * m).sum();
             raw[g] = amp_to_unit((ss / 3.0).sqrt(), 0.0);
         }
         let mut lv = [0.0f32; 4];
@@ -438,7 +457,8 @@ impl Analyzer {
         frame.hits = Groups::from_array(hv);
         frame.hit_integrals = Groups::from_array(hi);
         for c in 0..2 {
-            let rms = (self.acc.sum_sq[c] / n.max(1) as f64).sqrt() as f32;
+            let q = &self.acc.sum_sq[c];
+            let rms = (((q[0] + q[1]) + (q[2] + q[3])) / n.max(1) as f64).sqrt() as f32;
             frame.stereo[c] = self.stereo[c].step(amp_to_unit(rms, 0.0), dt);
         }
         fill_waveform(&self.acc.wave, &mut frame.waveform[..WAVEFORM_POINTS]);
@@ -494,7 +514,7 @@ impl Analyzer {
             frame.lfos.insert(s.name.clone(), lfo::sequencer_env(s, since));
         }
 
-        self.acc.sum_sq = [0.0; 2];
+        self.acc.sum_sq = [[0.0; SQ_LANES]; 2];
         self.acc.wave.clear();
         self.acc.onset_strength = 0.0;
         self.frame_index += 1;
@@ -502,6 +522,61 @@ impl Analyzer {
         self.next_frame_end = self.frame_boundary(self.frame_index + 1);
         frame
     }
+}
+
+/// Per band group, the sum of the squared magnitudes over its bins (in lanes, see
+/// [`super::lanes`]). With the default groups "all" is bass, mid and high end to end, so its
+/// sum is theirs.
+fn group_sums(mags: &[f32], bins: &[(usize, usize); 4]) -> [f32; 4] {
+    let [(a0, b0), (a1, b1), (a2, b2), (a3, b3)] = *bins;
+    let ss = |a: usize, b: usize| super::lanes::sum_squares(&mags[a..b]);
+    let (bass, mid, high) = (ss(a0, b0), ss(a1, b1), ss(a2, b2));
+    let all = if b0 == a1 && b1 == a2 && a3 == a0 && b3 == b2 { bass + mid + high } else { ss(a3, b3) };
+    [bass, mid, high, all]
+}
+
+/// Lanes of the per-frame sums of squares (one long chain of dependent f64 additions per
+/// channel was the latency bound of the sample loop).
+const SQ_LANES: usize = 4;
+
+/// Adds the squares of a clean mono (`ch` 1) or stereo (`ch` 2) run starting at stream
+/// position `t0` to the lanes, sample `t` into lane `t mod 4`.
+fn add_squares(sq: &mut [[f64; SQ_LANES]; 2], t0: u64, run: &[f32], ch: usize) {
+    let frames = run.len() / ch;
+    let sqr = |x: f32| (x as f64) * (x as f64);
+    let one = |sq: &mut [[f64; SQ_LANES]; 2], t: u64, f: &[f32]| {
+        let lane = (t % SQ_LANES as u64) as usize;
+        sq[0][lane] += sqr(f[0]);
+        sq[1][lane] += sqr(f[ch - 1]);
+    };
+    let head = ((SQ_LANES - (t0 % SQ_LANES as u64) as usize) % SQ_LANES).min(frames);
+    for j in 0..head {
+        one(sq, t0 + j as u64, &run[j * ch..(j + 1) * ch]);
+    }
+    let body_frames = (frames - head) / SQ_LANES * SQ_LANES;
+    let body = &run[head * ch..(head + body_frames) * ch];
+    let [left, right] = sq;
+    for c in body.chunks_exact(SQ_LANES * ch) {
+        for l in 0..SQ_LANES {
+            left[l] += sqr(c[l * ch]);
+            right[l] += sqr(c[l * ch + ch - 1]);
+        }
+    }
+    for j in head + body_frames..frames {
+        one(sq, t0 + j as u64, &run[j * ch..(j + 1) * ch]);
+    }
+}
+
+/// Stores `src`, the samples from stream position `total` on, into the power-of-two `ring`
+/// (only the newest `ring.len()` of them matter).
+fn ring_write(ring: &mut [f32], total: u64, src: &[f32]) {
+    let len = ring.len();
+    let skip = src.len().saturating_sub(len);
+    let (src, total) = (&src[skip..], total + skip as u64);
+    let start = (total as usize) & (len - 1);
+    let first = src.len().min(len - start);
+    ring[start..start + first].copy_from_slice(&src[..first]);
+    ring[..src.len() - first].copy_from_slice(&src[first..]);
 }
 
 /// Peak-preserving downsample: each output point is the sample of largest magnitude in its
@@ -513,14 +588,71 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
         out.iter_mut().for_each(|v| *v = 0.0);
         return;
     }
+    let louder = |s: f32, best: f32| if s.abs() > best.abs() { s } else { best };
+    if m >= p {
+        // Every slice holds `len` or `len + 1` samples: scan `len` of them, then the extra one
+        // where there is one, so the loop's trip count is the same for every point (a slice
+        // length that alternated between 5 and 6 mispredicted its loop exit every few points).
+        // Same scan, same result as the general loop below: the first loudest sample.
+        let len = m / p;
+        let point = |a: usize, b: usize| {
+            let mut best = samples[a];
+            for &s in &samples[a + 1..a + len] {
+                best = louder(s, best);
+            }
+            let extra = samples[(a + len).min(m - 1)];
+            best = if b - a > len { louder(extra, best) } else { best };
+            best.clamp(-1.0, 1.0)
+        };
+        // Slice boundaries i m / p stepped exactly by quotient and remainder: two 64-bit
+        // divides per point (256 per frame) cost more than the scan itself.
+        let (dq, dr) = (m / p, m % p);
+        let (mut q, mut r) = (0usize, 0usize);
+        let mut next = move || {
+            q += dq;
+            r += dr;
+            if r >= p {
+                r -= p;
+                q += 1;
+            }
+            q
+        };
+        // four points side by side (the same scan per point, in lanes that vectorise)
+        let mut quads = out.chunks_exact_mut(4);
+        let mut start = 0;
+        for quad in &mut quads {
+            let mut bounds = [start; 5];
+            for k in 1..5 {
+                bounds[k] = next();
+            }
+            start = bounds[4];
+            let a: [usize; 4] = std::array::from_fn(|k| bounds[k]);
+            let mut best: [f32; 4] = std::array::from_fn(|k| samples[a[k]]);
+            for j in 1..len {
+                let s: [f32; 4] = std::array::from_fn(|k| samples[a[k] + j]);
+                for k in 0..4 {
+                    best[k] = louder(s[k], best[k]);
+                }
+            }
+            let extra: [f32; 4] = std::array::from_fn(|k| samples[(a[k] + len).min(m - 1)]);
+            for k in 0..4 {
+                best[k] = if bounds[k + 1] - a[k] > len { louder(extra[k], best[k]) } else { best[k] };
+                quad[k] = best[k].clamp(-1.0, 1.0);
+            }
+        }
+        for o in quads.into_remainder() {
+            let b = next();
+            *o = point(start, b);
+            start = b;
+        }
+        return;
+    }
     for (i, o) in out.iter_mut().enumerate() {
         let a = i * m / p;
         let b = ((i + 1) * m / p).max(a + 1).min(m);
         let mut best = samples[a.min(m - 1)];
         for &s in &samples[a.min(m - 1)..b] {
-            if s.abs() > best.abs() {
-                best = s;
-            }
+            best = louder(s, best);
         }
         *o = best.clamp(-1.0, 1.0);
     }

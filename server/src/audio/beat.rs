@@ -12,8 +12,6 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The phase profile is recomputed every this many onset hops (~23 ms at 44.1 kHz).
-const ANCHOR_EVERY_HOPS: u32 = 4;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -29,11 +27,14 @@ pub struct BeatConfig {
     /// keeps a syncopated passage from flipping the beat back and forth. 0 = no inertia.
     pub continuity: f32,
     pub continuity_width: f32,
+    /// The phase profile is recomputed every this many onset hops (8: ~46 ms at 44.1 kHz,
+    /// six or more refreshes per beat up to 200 BPM; 4 gave the same scores on the ten songs).
+    pub anchor_every_hops: u32,
 }
 
 impl Default for BeatConfig {
     fn default() -> Self {
-        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1 }
+        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1, anchor_every_hops: 8 }
     }
 }
 
@@ -41,7 +42,10 @@ pub struct BeatTracker {
     cfg: BeatConfig,
     hop_s: f64,
     offset_s: f64,
+    /// Ring of the OSS (a power of two long), stored twice (`oss[i] == oss[i + len]`), so
+    /// that any run of positions in the ring is one contiguous slice.
     oss: Vec<f32>,
+    len: usize,
     n: u64,
     scores: Vec<f64>,
     anchor: Option<f64>,
@@ -63,7 +67,8 @@ impl BeatTracker {
             cfg,
             hop_s,
             offset_s,
-            oss: vec![0.0; need.next_power_of_two()],
+            oss: vec![0.0; 2 * need.next_power_of_two()],
+            len: need.next_power_of_two(),
             n: 0,
             scores: Vec::with_capacity(max_p),
             anchor: None,
@@ -81,8 +86,9 @@ impl BeatTracker {
     /// Feeds one OSS value; `now` is the playback time at the end of this hop, `bpm` the tempo
     /// to follow (None: no tempo yet, no beats). Returns the time of a beat emitted now.
     pub fn step(&mut self, oss: f32, now: f64, bpm: Option<f32>) -> Option<f64> {
-        let m = self.oss.len() - 1;
+        let m = self.len - 1;
         self.oss[(self.n as usize) & m] = oss;
+        self.oss[((self.n as usize) & m) + self.len] = oss;
         self.n += 1;
         let bpm = bpm? as f64;
         let period = 60.0 / bpm;
@@ -90,7 +96,7 @@ impl BeatTracker {
         // The phase profile costs ~P x profile_beats reads: refresh it every few hops and
         // check the cached grid against the clock on every hop.
         self.since_update += 1;
-        if self.since_update >= ANCHOR_EVERY_HOPS {
+        if self.since_update >= self.cfg.anchor_every_hops.max(1) {
             self.since_update = 0;
             self.anchor = self.find_anchor(period / self.hop_s);
         }
@@ -122,25 +128,37 @@ impl BeatTracker {
         // and the inner loop walks the ring (this loop was 11% of the analysis profile).
         self.scores.resize(cands, 0.0);
         self.scores.iter_mut().for_each(|s| *s = 0.0);
-        let oldest = self.n.saturating_sub(self.oss.len() as u64) as i64;
-        let m = self.oss.len() - 1;
+        let oldest = self.n.saturating_sub(self.len as u64) as i64;
+        let m = self.len - 1;
         let mut w = 1.0f64;
         for k in 0..self.cfg.profile_beats {
             let base = newest - k as f64 * p;
             let i0 = base.floor();
             let f = (base - i0) as f32;
             let i0 = i0 as i64;
-            for (q, s) in self.scores.iter_mut().enumerate() {
-                let i = i0 - q as i64;
-                // same values as oss_at: zero outside the history, no neighbour past the newest
-                let v = if i < oldest || i < 0 {
-                    0.0
-                } else if i + 1 >= self.n as i64 {
-                    if i + 1 == self.n as i64 { self.oss[(i as usize) & m] } else { 0.0 }
-                } else {
-                    self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
-                };
-                *s += w * v as f64;
+            // candidate q reads positions i0 - q and i0 - q + 1
+            let lo = i0 - (cands as i64 - 1);
+            let start = (lo.max(0) as usize) & m;
+            let run = self.oss.get(start..start + cands + 1).filter(|_| lo >= oldest.max(0) && i0 + 1 < self.n as i64);
+            if let Some(run) = run {
+                // all inside the history: one contiguous run of the ring, newest candidate last
+                for (s, x) in self.scores.iter_mut().zip(run.windows(2).rev()) {
+                    let v = x[0] * (1.0 - f) + x[1] * f;
+                    *s += w * v as f64;
+                }
+            } else {
+                for (q, s) in self.scores.iter_mut().enumerate() {
+                    let i = i0 - q as i64;
+                    // same values as oss_at: zero outside the history, no neighbour past the newest
+                    let v = if i < oldest || i < 0 {
+                        0.0
+                    } else if i + 1 >= self.n as i64 {
+                        if i + 1 == self.n as i64 { self.oss[(i as usize) & m] } else { 0.0 }
+                    } else {
+                        self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
+                    };
+                    *s += w * v as f64;
+                }
             }
             w *= self.cfg.decay as f64;
         }
@@ -151,12 +169,16 @@ impl BeatTracker {
         let grid_q = self.last_beat.map(|lb| (t_newest - lb).rem_euclid(p * self.hop_s) / self.hop_s);
         let (c, w) = (self.cfg.continuity as f64, self.cfg.continuity_width as f64);
         for q in 0..cands {
-            let a = self.scores[(q + cands - 1) % cands];
-            let b = self.scores[(q + 1) % cands];
+            // circular neighbours without a divide each
+            let a = self.scores[if q == 0 { cands - 1 } else { q - 1 }];
+            let b = self.scores[if q + 1 == cands { 0 } else { q + 1 }];
             let mut s = a + 2.0 * self.scores[q] + b;
             if let (Some(g), true) = (grid_q, c > 0.0) {
                 // circular distance in periods between this candidate and the grid
-                let d = ((q as f64 - g) / p).rem_euclid(1.0);
+                // x - floor(x): rem_euclid(1.0)'s value without its fmod call (the same real
+                // number rounded once; only a zero's sign can differ, and d only enters squared)
+                let x = (q as f64 - g) / p;
+                let d = x - x.floor();
                 let d = d.min(1.0 - d);
                 s *= 1.0 - c * (1.0 - (-0.5 * (d / w).powi(2)).exp());
             }

@@ -7,6 +7,7 @@
 //! is one hop plus the window's own delay; the reported onset time corrects for both (see
 //! [`OnsetDetector::time_offset_s`]).
 
+use super::fast_ln;
 use super::spectrum::Spectrum;
 use serde::{Deserialize, Serialize};
 
@@ -14,7 +15,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct OnsetConfig {
-    /// Gain inside the log compression `ln(1 + gain * |X|)`.
+    /// Gain inside the log compression `ln(1 + gain * |X|)` (0 < gain <= 1e9).
     pub log_gain: f32,
     /// Threshold = `floor + ratio * median(flux over the last median_window_s)`.
     pub threshold_ratio: f32,
@@ -76,15 +77,19 @@ pub struct OnsetDetector {
     spectrum: Spectrum,
     hop: usize,
     sample_rate: u32,
-    /// Bin ranges the flux is measured on (one bin each).
-    bands: Vec<(usize, usize)>,
+    /// First bin of the flux (each bin from here on is one value of the log spectrum).
+    lo_bin: usize,
     /// Log spectra of the last two hops (ring of 2), the reference is the older one.
     prev_log: [Vec<f32>; 2],
     cur_log: Vec<f32>,
+    /// Per bin: the rectified rise of this hop over the reference (scratch).
+    rise: Vec<f32>,
     /// Ring of recent flux values for the median.
     recent: Vec<f32>,
     recent_pos: usize,
-    sort_buf: Vec<f32>,
+    /// The same values kept sorted (by `total_cmp`): one value leaves and one enters per
+    /// hop, so the median is read off instead of selected from a copy every hop.
+    sorted: Vec<f32>,
     /// Ring of the flux over the last ~100 ms, for the moving-average part of the threshold.
     short: Vec<f32>,
     short_pos: usize,
@@ -103,19 +108,20 @@ impl OnsetDetector {
         let bin_hz = sample_rate as f32 / win as f32;
         let lo = ((cfg.lo_hz / bin_hz).ceil() as usize).max(1);
         let hi = ((cfg.hi_hz / bin_hz).floor() as usize).min(win / 2).max(lo + 1);
-        let bands: Vec<(usize, usize)> = (lo..hi).map(|k| (k, k + 1)).collect();
+        let bins = hi - lo;
         let med_len = ((cfg.median_window_s as f64 * sample_rate as f64 / hop as f64).round() as usize).max(3);
         OnsetDetector {
             cfg,
             spectrum: Spectrum::new(win),
             hop,
             sample_rate,
-            prev_log: [vec![0.0; bands.len()], vec![0.0; bands.len()]],
-            cur_log: vec![0.0; bands.len()],
-            bands,
+            prev_log: [vec![0.0; bins], vec![0.0; bins]],
+            cur_log: vec![0.0; bins],
+            rise: vec![0.0; bins],
+            lo_bin: lo,
             recent: vec![0.0; med_len],
             recent_pos: 0,
-            sort_buf: vec![0.0; med_len],
+            sorted: vec![0.0; med_len],
             short: vec![0.0; ((0.1 * sample_rate as f64 / hop as f64).round() as usize).max(2)],
             short_pos: 0,
             flux_hist: [0.0; 5],
@@ -153,43 +159,58 @@ impl OnsetDetector {
         &self.cur_log
     }
 
-    /// Buffer to fill with the newest `window()` mono samples before [`OnsetDetector::process`].
-    pub fn input_mut(&mut self) -> &mut [f32] {
-        self.spectrum.input_mut()
+    /// Replaces one occurrence of `old` in the sorted `v` by `new`, keeping it sorted: the
+    /// elements between the two positions shift by one.
+    fn replace_sorted(v: &mut [f32], old: f32, new: f32) {
+        let at = v.partition_point(|x| x.total_cmp(&old).is_lt());
+        let to = v.partition_point(|x| x.total_cmp(&new).is_lt());
+        if to > at {
+            // new goes after old's slot: shift (at, to) left by one
+            v.copy_within(at + 1..to, at);
+            v[to - 1] = new;
+        } else {
+            v.copy_within(to..at, to + 1);
+            v[to] = new;
+        }
     }
 
-    /// Processes one hop whose window ends at `end_time` seconds (the time of its last sample + 1).
-    pub fn process(&mut self, end_time: f64) -> FluxStep {
+    /// Processes one hop: its window is the newest `window()` mono samples, `older` then
+    /// `newer` (the two halves of a ring buffer), and ends at `end_time` seconds (the time of
+    /// its last sample + 1).
+    pub fn process(&mut self, older: &[f32], newer: &[f32], end_time: f64) -> FluxStep {
         let gain = self.cfg.log_gain;
-        let mags = self.spectrum.compute();
-        for (c, &(a, b)) in self.cur_log.iter_mut().zip(self.bands.iter()) {
-            // one-bin bands (all of them by default) skip the sum and the divide: same value
-            let m = if b == a + 1 { mags[a] } else { mags[a..b].iter().sum::<f32>() / (b - a) as f32 };
-            *c = (1.0 + gain * m).ln();
+        let mags = self.spectrum.compute_from(older, newer);
+        // the argument is >= 1 (gain > 0 is validated): in fast_ln's range
+        for (c, &m) in self.cur_log.iter_mut().zip(&mags[self.lo_bin..]) {
+            *c = fast_ln::ln(1.0 + gain * m);
         }
         // Difference against the spectrum two hops back, max-filtered over 3 bins (as in
         // SuperFlux): noise and vibrato wiggle from hop to hop and bin to bin, so they no
         // longer read as rises, while a real attack still rises in every bin.
         let reference = &self.prev_log[(self.hops % 2) as usize];
         let n = self.cur_log.len();
-        let mut flux = 0.0f32;
-        // reference max-filtered over k-1..=k+1 (edges clamp); the same order of max and
-        // of the additions as a plain loop over k, without its bounds checks
-        let mut add = |k_ref: f32, left: f32, right: f32, cur: f32| {
-            let d = cur - k_ref.max(left).max(right);
-            if d > 0.0 {
-                flux += d;
-            }
+        // rise[k] = max(cur[k] - max(ref[k-1..=k+1]), 0), edges clamped. Both spectra are
+        // logs of values >= 1 (finite, >= 0), so a plain comparison gives f32::max's value
+        // and the loop vectorises.
+        let mx = |a: f32, b: f32| if a > b { a } else { b };
+        let rise = |cur: f32, l: f32, c: f32, r: f32| {
+            let d = cur - mx(mx(c, l), r);
+            if d > 0.0 { d } else { 0.0 }
         };
+        let cur = &self.cur_log;
         if n == 1 {
-            add(reference[0], reference[0], reference[0], self.cur_log[0]);
+            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[0]);
         } else if n > 1 {
-            add(reference[0], reference[0], reference[1], self.cur_log[0]);
-            for (w, &cur) in reference.windows(3).zip(&self.cur_log[1..n - 1]) {
-                add(w[1], w[0], w[2], cur);
+            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[1]);
+            let inner = self.rise[1..n - 1].iter_mut().zip(&cur[1..n - 1]);
+            let refs = reference[..n - 2].iter().zip(&reference[1..n - 1]).zip(&reference[2..]);
+            for ((o, &c), ((&l, &m), &r)) in inner.zip(refs) {
+                *o = rise(c, l, m, r);
             }
-            add(reference[n - 1], reference[n - 2], reference[n - 1], self.cur_log[n - 1]);
+            self.rise[n - 1] = rise(cur[n - 1], reference[n - 2], reference[n - 1], reference[n - 1]);
         }
+        // summed in eight lanes (an in-order sum of ~370 values was one long dependency chain)
+        let mut flux = super::lanes::sum(&self.rise);
         // The current spectrum replaces the older of the two stored ones.
         let slot = (self.hops % 2) as usize;
         self.prev_log[slot].copy_from_slice(&self.cur_log);
@@ -198,11 +219,10 @@ impl OnsetDetector {
             flux = 0.0;
         }
         // Adaptive threshold from the median of the recent flux (this hop included).
-        self.recent[self.recent_pos] = flux;
+        let leaving = std::mem::replace(&mut self.recent[self.recent_pos], flux);
         self.recent_pos = (self.recent_pos + 1) % self.recent.len();
-        self.sort_buf.copy_from_slice(&self.recent);
-        let mid = self.sort_buf.len() / 2;
-        let (_, median, _) = self.sort_buf.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+        Self::replace_sorted(&mut self.sorted, leaving, flux);
+        let median = &self.sorted[self.sorted.len() / 2];
         // Moving average of the last ~100 ms (before this hop): right after a strong onset it
         // stays high, so the ragged decay of a noisy hit cannot fire a second onset.
         let avg = self.short.iter().sum::<f32>() / self.short.len() as f32;
@@ -227,5 +247,32 @@ impl OnsetDetector {
         self.thr_prev = thr;
         self.hops += 1;
         FluxStep { flux, above: (flux - thr).max(0.0), onset }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn sorted_window_median_equals_select_on_the_ring_every_hop() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for len in [3usize, 4, 52, 53] {
+            let mut ring = vec![0.0f32; len];
+            let mut sorted = vec![0.0f32; len];
+            for i in 0..2000 {
+                // repeated values and zeros too, as real flux has
+                let x = if i % 7 == 0 { 0.0 } else { (rng.random_range(0..50) as f32) * 0.125 };
+                let old = std::mem::replace(&mut ring[i % len], x);
+                OnsetDetector::replace_sorted(&mut sorted, old, x);
+                let mut want = ring.clone();
+                want.sort_by(|a, b| a.total_cmp(b));
+                assert_eq!(sorted, want, "len {len} step {i}");
+                let mut sel = ring.clone();
+                let (_, m, _) = sel.select_nth_unstable_by(len / 2, |a, b| a.total_cmp(b));
+                assert_eq!(sorted[len / 2], *m);
+            }
+        }
     }
 }

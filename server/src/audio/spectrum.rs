@@ -12,8 +12,8 @@
 //!   still moves the high bands.
 
 use crate::frame::NUM_BANDS;
-use realfft::{RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex32;
+use rustfft::{Fft, FftPlanner};
 use std::sync::Arc;
 
 /// Lowest band edge (Hz).
@@ -37,31 +37,57 @@ pub fn amp_to_unit(amp: f32, tilt_db: f32) -> f32 {
 }
 
 /// A reusable windowed real FFT producing normalised magnitudes.
+///
+/// The real FFT is done the standard way (as the `realfft` crate does it, with the same
+/// arithmetic, so the magnitudes are the same bits): the `n` real samples packed as `n/2`
+/// complex ones, one complex FFT of `n/2`, then each pair of bins `k`, `n/2 - k` untangled with
+/// a twiddle factor. Here the untangling goes straight to magnitudes in one pass, with no
+/// complex spectrum written and read again; realfft's separate pass was 12% of the analysis
+/// profile.
 pub struct Spectrum {
     n: usize,
     window: Vec<f32>,
-    fft: Arc<dyn RealToComplex<f32>>,
+    fft: Arc<dyn Fft<f32>>,
     input: Vec<f32>,
+    packed: Vec<Complex32>,
     output: Vec<Complex32>,
     scratch: Vec<Complex32>,
+    /// `exp(-2 pi i k / n) / 2` for k = 1..(n/2 + 1)/2 (realfft's twiddles), real and
+    /// imaginary parts apart.
+    tw_re: Vec<f32>,
+    tw_im: Vec<f32>,
+    /// Scratch: the paired bins' real and imaginary parts, one array each.
+    soa: [Vec<f32>; 4],
     mags: Vec<f32>,
     norm: f32,
 }
 
 impl Spectrum {
-    /// `n` must be even (callers validate powers of two).
+    /// `n` must be even and at least 4 (callers validate powers of two).
     pub fn new(n: usize) -> Self {
-        let fft = RealFftPlanner::<f32>::new().plan_fft_forward(n);
+        let half = n / 2;
+        let fft = FftPlanner::<f32>::new().plan_fft_forward(half);
         let window = hann(n);
         let sum: f32 = window.iter().sum();
+        let twiddles: Vec<Complex32> = (1..(half + 1) / 2)
+            .map(|k| {
+                let angle = -2f64 * std::f64::consts::PI / n as f64 * k as f64;
+                Complex32::new(angle.cos() as f32, angle.sin() as f32) * 0.5f32
+            })
+            .collect();
+        let pairs = twiddles.len();
         Spectrum {
             n,
-            input: fft.make_input_vec(),
-            output: fft.make_output_vec(),
-            scratch: fft.make_scratch_vec(),
+            input: vec![0.0; n],
+            packed: vec![Complex32::new(0.0, 0.0); half],
+            output: vec![Complex32::new(0.0, 0.0); half],
+            scratch: vec![Complex32::new(0.0, 0.0); fft.get_outofplace_scratch_len()],
             fft,
             window,
-            mags: vec![0.0; n / 2 + 1],
+            tw_re: twiddles.iter().map(|t| t.re).collect(),
+            tw_im: twiddles.iter().map(|t| t.im).collect(),
+            soa: std::array::from_fn(|_| vec![0.0; pairs]),
+            mags: vec![0.0; half + 1],
             norm: 2.0 / sum,
         }
     }
@@ -77,18 +103,74 @@ impl Spectrum {
 
     /// Windows the input buffer, transforms it and returns `n/2 + 1` normalised magnitudes.
     pub fn compute(&mut self) -> &[f32] {
-        for (x, w) in self.input.iter_mut().zip(self.window.iter()) {
-            *x *= *w;
-        }
-        // Lengths come from the plan itself, so this cannot fail; stay panic-free regardless.
-        if self.fft.process_with_scratch(&mut self.input, &mut self.output, &mut self.scratch).is_err() {
+        let input = std::mem::take(&mut self.input);
+        self.compute_from(&input, &[]);
+        self.input = input;
+        &self.mags
+    }
+
+    /// [`Spectrum::compute`] of the `n` samples `older` followed by `newer` (the two halves of
+    /// a ring buffer), read in place: the window is applied while packing, with no copy first.
+    /// Lengths that do not add up to `n` give zero magnitudes.
+    pub fn compute_from(&mut self, older: &[f32], newer: &[f32]) -> &[f32] {
+        let half = self.n / 2;
+        if older.len() + newer.len() != self.n {
             self.mags.iter_mut().for_each(|m| *m = 0.0);
             return &self.mags;
         }
-        for (m, c) in self.mags.iter_mut().zip(self.output.iter()) {
-            // sqrt of the squared norm: Complex::norm goes through libm's hypot, which was 12%
-            // of the analysis profile; FFT outputs are far from where hypot's overflow care matters.
-            *m = c.norm_sqr().sqrt() * self.norm;
+        let (w_old, w_new) = self.window.split_at(older.len());
+        let (p_old, mut p_new) = self.packed.split_at_mut(older.len() / 2);
+        let pack = |p: &mut [Complex32], x: &[f32], w: &[f32]| {
+            for ((p, x), w) in p.iter_mut().zip(x.chunks_exact(2)).zip(w.chunks_exact(2)) {
+                *p = Complex32::new(x[0] * w[0], x[1] * w[1]);
+            }
+        };
+        pack(p_old, older, w_old);
+        let (mut newer, mut w_new) = (newer, w_new);
+        if older.len() % 2 == 1 {
+            // the pair that straddles the two halves
+            let last = older.len() - 1;
+            p_new[0] = Complex32::new(older[last] * w_old[last], newer[0] * w_new[0]);
+            (p_new, newer, w_new) = (&mut p_new[1..], &newer[1..], &w_new[1..]);
+        }
+        pack(p_new, newer, w_new);
+        self.fft.process_outofplace_with_scratch(&mut self.packed, &mut self.output, &mut self.scratch);
+        let norm = self.norm;
+        // sqrt of the squared norm: Complex::norm goes through libm's hypot, which was 12% of
+        // the analysis profile; FFT outputs are far from where hypot's overflow care matters.
+        let mag = |re: f32, im: f32| (re * re + im * im).sqrt() * norm;
+        let first = self.output[0];
+        self.mags[0] = mag(first.re + first.im, 0.0);
+        self.mags[half] = mag(first.re - first.im, 0.0);
+        // Bins k = 1..=pairs pair with n/2 - k. Gathered into plain arrays first so that the
+        // arithmetic below runs four pairs at a time.
+        let pairs = self.tw_re.len();
+        let [xr, xi, yr, yi] = &mut self.soa;
+        let xs = self.output[1..=pairs].iter();
+        let ys = self.output[half - pairs..half].iter().rev();
+        for ((x, y), ((xr, xi), (yr, yi))) in xs.zip(ys).zip(xr.iter_mut().zip(xi.iter_mut()).zip(yr.iter_mut().zip(yi.iter_mut()))) {
+            (*xr, *xi, *yr, *yi) = (x.re, x.im, y.re, y.im);
+        }
+        let (twr, twi) = (&self.tw_re, &self.tw_im);
+        for k in 0..pairs {
+            let (sum_re, sum_im) = (xr[k] + yr[k], xi[k] + yi[k]);
+            let (diff_re, diff_im) = (xr[k] - yr[k], xi[k] - yi[k]);
+            let half_sum_re = 0.5 * sum_re;
+            let half_diff_im = 0.5 * diff_im;
+            let tw_re = sum_im * twr[k] + diff_re * twi[k];
+            let tw_im = sum_im * twi[k] - diff_re * twr[k];
+            // results overwrite the inputs: bin k into xr, bin n/2 - k into yr
+            xr[k] = mag(half_sum_re + tw_re, half_diff_im + tw_im);
+            yr[k] = mag(half_sum_re - tw_re, tw_im - half_diff_im);
+        }
+        self.mags[1..=pairs].copy_from_slice(xr);
+        for (m, y) in self.mags[half - pairs..half].iter_mut().rev().zip(yr.iter()) {
+            *m = *y;
+        }
+        if half % 2 == 0 && half >= 2 {
+            // the centre bin n/4 is its own partner: conjugated, same magnitude
+            let c = self.output[half / 2];
+            self.mags[half / 2] = mag(c.re, c.im);
         }
         &self.mags
     }
@@ -151,7 +233,8 @@ impl BandMap {
     pub fn band_amp(&self, mags: &[f32], b: usize) -> f32 {
         let (first, last) = self.ranges[b];
         if first < last && last <= mags.len() {
-            mags[first..last].iter().fold(0.0f32, |m, v| m.max(*v))
+            // in lanes: the same maximum, without a chain of dependent comparisons
+            super::lanes::max_from_zero(&mags[first..last])
         } else {
             let c = self.centre_bin[b];
             let i = c.floor() as usize;
@@ -201,6 +284,22 @@ mod tests {
             for (k, (g, w)) in got.iter().zip(want.iter()).enumerate() {
                 assert!(((*g as f64) - w).abs() <= 1e-5 * peak.max(1.0), "n={n} bin {k}: fft {g} dft {w}");
             }
+        }
+    }
+
+    #[test]
+    fn ring_halves_at_any_split_give_the_same_magnitudes_as_one_buffer() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for &n in &[256usize, 1024] {
+            let x: Vec<f32> = (0..n).map(|_| rng.random_range(-1.0f32..1.0)).collect();
+            let mut s = Spectrum::new(n);
+            s.input_mut().copy_from_slice(&x);
+            let want = s.compute().to_vec();
+            for split in [0, 1, 2, 3, n / 2 - 1, n / 2, n - 1, n] {
+                let got = s.compute_from(&x[..split], &x[split..]).to_vec();
+                assert_eq!(got, want, "n {n} split {split}");
+            }
+            assert!(s.compute_from(&x[..10], &[]).iter().all(|m| *m == 0.0), "wrong length gives zeros");
         }
     }
 
