@@ -99,9 +99,9 @@ fn frame_end(k: u64, sample_rate: u32, fps: f32) -> u64 {
     (k as f64 * sample_rate as f64 / fps as f64).floor() as u64
 }
 
-/// Offline analysis of a decoded song: the analyzer, then the mood tracker over the same
+/// Offline frames of a decoded song: the analyzer, then the mood tracker over the same
 /// samples in frame-sized steps, so each frame's mood only depends on audio before it.
-pub fn analyze_song(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> crate::Result<SongData> {
+pub fn analyze_frames(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> crate::Result<SongAnalysis> {
     let mut analysis = crate::audio::analyzer::analyze(audio, cfg, &mut |p| progress(p * 0.8))?;
     let mono = audio.mono();
     let mut tracker = MoodTracker::new(audio.sample_rate);
@@ -116,12 +116,19 @@ pub fn analyze_song(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut d
         }
         tracker.apply(f);
         if k % 512 == 0 {
-            progress(0.8 + 0.15 * k as f32 / n as f32);
+            progress(0.8 + 0.2 * k as f32 / n as f32);
         }
     }
+    progress(1.0);
+    Ok(analysis)
+}
+
+/// [`analyze_frames`] plus the song-level mood summary (the library shows it per song).
+pub fn analyze_song(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> crate::Result<SongData> {
+    let analysis = analyze_frames(audio, cfg, &mut |p| progress(p * 0.95))?;
     let tempo: Vec<TempoReading> = analysis.frames.iter().map(TempoReading::of).collect();
     let model = &crate::mood::model::ModelFile::shipped().weights;
-    let mood = crate::mood::song::analyze_with_tempo(&mono, audio.sample_rate, model, &tempo, cfg.fps).ok();
+    let mood = crate::mood::song::analyze_with_tempo(&audio.mono(), audio.sample_rate, model, &tempo, cfg.fps).ok();
     progress(1.0);
     Ok(SongData { analysis, mood })
 }

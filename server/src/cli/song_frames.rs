@@ -42,8 +42,8 @@ pub fn load_song(song: Option<&Path>, demo: bool) -> anyhow::Result<Option<Song>
     let cfg = AnalyzerConfig::default();
     let bar = ProgressBar::new(100).with_message("analysing");
     bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {percent}%").expect("static template"));
-    let data = raybeat::pipeline::analyze_song(&audio, &cfg, &mut |p| bar.set_position((p.clamp(0.0, 1.0) * 100.0) as u64))?;
+    let analysis = raybeat::pipeline::analyze_frames(&audio, &cfg, &mut |p| bar.set_position((p.clamp(0.0, 1.0) * 100.0) as u64))?;
     bar.finish_and_clear();
     let wav = raybeat::audio::decode::encode_wav_i16(&audio);
-    Ok(Some(Song { analysis: data.analysis, fps: cfg.fps, wav }))
+    Ok(Some(Song { analysis, fps: cfg.fps, wav }))
 }
