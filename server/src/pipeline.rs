@@ -2,8 +2,9 @@
 //! The rig (scene parameters, camera) is applied per consumer afterwards, because each
 //! client or render can use its own scene and overrides.
 //!
-//! Offline and live run the same code: [`LivePipeline::push`] is what [`analyze_song`]
-//! calls over the whole file.
+//! Offline ([`analyze_frames`]) and live ([`LivePipeline::push`]) step the mood tracker the
+//! same way: each frame's tempo, then the audio up to the frame's end, then the mood read;
+//! tests/pipeline_live.rs checks that their frames are identical.
 
 use crate::audio::analyzer::{Analyzer, AnalyzerConfig, SongAnalysis};
 use crate::audio::decode::DecodedAudio;
