@@ -6,7 +6,7 @@
 //! * [`gpu`]       ray generator, marching step, colour and the ring's cycle count
 //! * [`latency`]   the RTL's pipeline latencies (checked against the harness)
 //! * [`registers`] the register file, filled from a `ParamFrame`
-//! * [`reference`] the f32 WGSL reference render (wgpu, lavapipe) for fidelity
+//! * [`reference`](mod@reference) the f32 WGSL reference render (wgpu, lavapipe) for fidelity
 //! * [`vectors`]   test vectors for the RTL testbenches
 //! * [`model`]     build and drive the Verilator harness
 //! * [`service`]   `FpgaService`: one model per scene for the server

@@ -24,7 +24,7 @@ use std::collections::BTreeMap;
 pub struct Mapping {
     pub param: String,
     /// "hits.bass", "levels.mid", "beat.phase", "beat.pulse", "beat.bar_phase",
-    /// "lfo:<name>", "hit_integrals.all", "band:<n>", "time", "const", ... (see [`Source`]).
+    /// `"lfo:<name>"`, `"hit_integrals.all"`, `"band:<n>"`, "time", "const", ... (see [`Source`]).
     pub source: String,
     pub gain: f32,
     pub offset: f32,
