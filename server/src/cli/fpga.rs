@@ -13,15 +13,11 @@ use raybeat::{Error, ParamFrame};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::song_frames::load_song;
+use super::song_frames::{load_song, settled_frame};
+use super::svg_chart::{Chart, Series};
 use raybeat::rig::Rig;
 use raybeat::scene::catalog;
 use std::collections::BTreeMap;
-
-/// Seconds of frames the rig runs over before the rendered one.
-const RIG_WARMUP_S: f64 = 2.0;
-
-use super::svg_chart::{Chart, Series};
 
 #[derive(Args, Debug)]
 pub struct FpgaArgs {
@@ -95,23 +91,15 @@ fn registers(a: &RenderArgs, scene: FpgaScene, w: u32, h: u32) -> anyhow::Result
     }
     let song = load_song(a.song.as_deref(), a.demo)?;
     let frame_at = |t: f64| song.as_ref().map(|s| s.frame_at(t)).unwrap_or_else(|| ParamFrame::silent(t));
-    let mut frame = frame_at(a.time);
-    match scene.gpu_twin() {
-        Some(twin) => {
-            let mut rig = Rig::for_scene(catalog().require(twin)?);
-            let none = BTreeMap::new();
-            let mut t = (a.time - RIG_WARMUP_S).max(0.0);
-            while t < a.time {
-                rig.resolve(&mut frame_at(t), &none);
-                t += 1.0 / 60.0;
-            }
-            rig.resolve(&mut frame, &none);
-        }
+    let frame = match scene.gpu_twin() {
+        Some(twin) => settled_frame(&mut Rig::for_scene(catalog().require(twin)?), frame_at, a.time, &BTreeMap::new()),
         None => {
-            frame.scene.clear();
-            frame.camera = Registers::orbit_camera(scene, a.time);
+            let mut f = frame_at(a.time);
+            f.scene.clear();
+            f.camera = Registers::orbit_camera(scene, a.time);
+            f
         }
-    }
+    };
     let mut r = Registers::from_frame(&frame, scene.name());
     let fov = frame.camera.fov_y;
     r.width = w;
@@ -364,7 +352,7 @@ fn bench_fidelity(w: u32, h: u32, synth: bool, chart: Option<&std::path::Path>) 
             // x: the flip-flop bits yosys counts when asked for, else the fraction width
             let ff = yosys.as_deref().and_then(|l| field_after(l, "ff"));
             if !synth || ff.is_some() {
-                points.push((ff.unwrap_or(f64::from(frac)), 100.0 * (1.0 - agree as f64 / want.len() as f64), format!("{frac} bits")));
+                points.push((ff.unwrap_or(f64::from(frac)), 100.0 * (1.0 - agree as f64 / n), format!("{frac} bits")));
             }
             println!(
                 "| {} | {frac} | {:.2}% | {:.5} | {:.2} | {f32_steps:.2} |{cells}",

@@ -12,7 +12,7 @@ use raybeat::{Error, ParamFrame};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::song_frames::load_song;
+use super::song_frames::{load_song, settled_frame};
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -53,9 +53,6 @@ pub struct RenderArgs {
     #[arg(long, conflicts_with_all = ["song", "demo", "params"])]
     pub frame: Option<PathBuf>,
 }
-
-/// Seconds of frames the rig is run over before a single frame, so smoothing is settled.
-const WARMUP_S: f64 = 2.0;
 
 fn parse_size(s: &str) -> Result<(u32, u32), Error> {
     let bad = || Error::bad_input("--size", format!("{s:?} is not WxH (e.g. 1280x720)"));
@@ -143,14 +140,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let frame_at = |t: f64| song.as_ref().map(|s| s.frame_at(t)).unwrap_or_else(|| ParamFrame::silent(t));
 
     if let Output::Png(path) = &output {
-        let mut t = (args.time - WARMUP_S).max(0.0);
-        let step = 1.0 / 60.0;
-        while t < args.time {
-            rig.resolve(&mut frame_at(t), &overrides);
-            t += step;
-        }
-        let mut f = frame_at(args.time);
-        rig.resolve(&mut f, &overrides);
+        let f = settled_frame(&mut rig, frame_at, args.time, &overrides);
         let img = renderer.render(&def.name, &f, w, h, &opts)?;
         compare::write_png(path, w, h, &img.rgba)?;
         eprintln!("wrote {} ({w}x{h}, scene {}, t = {:.3} s)", path.display(), def.name, args.time);

@@ -4,7 +4,9 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use raybeat::audio::analyzer::{AnalyzerConfig, SongAnalysis};
+use raybeat::rig::Rig;
 use raybeat::ParamFrame;
+use std::collections::BTreeMap;
 use std::path::Path;
 
 pub struct Song {
@@ -46,4 +48,20 @@ pub fn load_song(song: Option<&Path>, demo: bool) -> anyhow::Result<Option<Song>
     bar.finish_and_clear();
     let wav = raybeat::audio::decode::encode_wav_i16(&audio);
     Ok(Some(Song { analysis, fps: cfg.fps, wav }))
+}
+
+/// Seconds of frames a rig is run over before a single frame, so its smoothing is settled.
+const RIG_WARMUP_S: f64 = 2.0;
+
+/// The frame at `time`, resolved by `rig` after it has run over the 2 s of frames before it
+/// at 60 fps (a single rendered frame then looks as it does in playback).
+pub fn settled_frame(rig: &mut Rig, frame_at: impl Fn(f64) -> ParamFrame, time: f64, overrides: &BTreeMap<String, f32>) -> ParamFrame {
+    let mut t = (time - RIG_WARMUP_S).max(0.0);
+    while t < time {
+        rig.resolve(&mut frame_at(t), overrides);
+        t += 1.0 / 60.0;
+    }
+    let mut f = frame_at(time);
+    rig.resolve(&mut f, overrides);
+    f
 }
