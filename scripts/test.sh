@@ -7,6 +7,8 @@ cd "$(dirname "$0")/.."
 # RAYBEAT_REQUIRE_GPU: the render tests fail (instead of skipping) without the lavapipe adapter.
 # RAYBEAT_REQUIRE_MUSIC: the real-music tests fail (instead of skipping) without fluidsynth etc.
 export NODEVICE_SELECT=1 CARGO_TERM_COLOR=never RAYBEAT_REQUIRE_GPU=1 RAYBEAT_REQUIRE_MUSIC=1
+# A one-shot build gains nothing from incremental state, which took ~3 GB of disk.
+export CARGO_INCREMENTAL=0
 
 scripts/setup.sh || { echo "test: setup failed"; exit 1; }
 
@@ -32,5 +34,6 @@ fi
 
 echo
 echo "=== summary"
+echo "disk: $(df -h . | awk 'NR==2 {print $4 " free of " $2}'), target/: $(du -sh target 2>/dev/null | cut -f1)"
 printf '%s\n' "${results[@]}"
 exit $failed
