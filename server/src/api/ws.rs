@@ -191,7 +191,7 @@ impl Session {
         let Mode::Live { pipeline, latest } = &mut self.mode else {
             return self.error("not_live", "binary PCM needs live_start first");
         };
-        if bytes.len() % 4 != 0 {
+        if !bytes.len().is_multiple_of(4) {
             return self.error("bad_pcm", "PCM chunks are little-endian f32: length must be a multiple of 4");
         }
         let samples: Vec<f32> = bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();

@@ -33,7 +33,7 @@ fn now_ms() -> f64 {
 fn sent_at(text: &str) -> Option<f64> {
     let i = text.find("\"sent_at_ms\":")? + 13;
     let rest = &text[i..];
-    let end = rest.find(|c: char| c == ',' || c == '}')?;
+    let end = rest.find([',', '}'])?;
     rest[..end].trim().parse().ok()
 }
 

@@ -68,7 +68,7 @@ fn pairs(f: Fmt, n: usize, rng: &mut ChaCha8Rng) -> Vec<(u32, u32)> {
         }
     }
     while out.len() < n {
-        if out.len() % 2 == 0 {
+        if out.len().is_multiple_of(2) {
             out.push(near_pair(rng, f));
         } else {
             out.push((random_value(rng, f), random_value(rng, f)));

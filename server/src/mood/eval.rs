@@ -52,10 +52,10 @@ fn key_score(pairs: &[(Key, Key)]) -> KeyScore {
         let s = mirex_score(*est, *truth);
         total += s;
         let slot = match s {
-            s if s == 1.0 => 0,
-            s if s == 0.5 => 1,
-            s if s == 0.3 => 2,
-            s if s == 0.2 => 3,
+            1.0 => 0,
+            0.5 => 1,
+            0.3 => 2,
+            0.2 => 3,
             _ => 4,
         };
         counts[slot] += 1;

@@ -65,7 +65,7 @@ pub fn onset_frames(flux: &[f32], frame_rate: f32) -> Vec<usize> {
         let wl = i.saturating_sub(half);
         let wh = (i + half + 1).min(flux.len());
         let mean = flux[wl..wh].iter().sum::<f32>() / (wh - wl) as f32;
-        if flux[i] > 1.5 * mean + 0.5 && out.last().map_or(true, |&l| i - l >= gap) {
+        if flux[i] > 1.5 * mean + 0.5 && out.last().is_none_or(|&l| i - l >= gap) {
             out.push(i);
         }
     }

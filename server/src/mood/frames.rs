@@ -193,7 +193,7 @@ impl FrameExtractor {
         self.prev_bands = bands;
 
         self.hops += 1;
-        let chroma = if self.hops % CHROMA_EVERY as u64 == 0 { Some(self.chroma()) } else { None };
+        let chroma = if self.hops.is_multiple_of(CHROMA_EVERY as u64) { Some(self.chroma()) } else { None };
         FrameFeatures { power, centroid_hz, rolloff_hz, flux, attack, chroma }
     }
 

@@ -203,7 +203,7 @@ pub fn estimate_key_by(chroma: &[f32; 12], profiles: &Profiles) -> Option<KeyEst
                 Mode::Major => best_major = best_major.max(r),
                 Mode::Minor => best_minor = best_minor.max(r),
             }
-            if best.map_or(true, |(b, _)| r > b) {
+            if best.is_none_or(|(b, _)| r > b) {
                 best = Some((r, Key { tonic, mode }));
             }
         }

@@ -32,7 +32,7 @@ pub fn load_training(renders: &Path, root: &Path, mut progress: impl FnMut(usize
     let t = Table::read(renders)?;
     let [file, piece, split, label, key, known, bpm] = ["file", "piece", "split", "label", "key", "key_known", "bpm"].map(|c| t.column(c));
     let (file, piece, split, label, key, known, bpm) = (file?, piece?, split?, label?, key?, known?, bpm?);
-    let train: Vec<_> = t.rows.iter().filter(|(line, row)| t.field(row, *line, split).map_or(false, |s| s == "train")).collect();
+    let train: Vec<_> = t.rows.iter().filter(|(line, row)| t.field(row, *line, split).is_ok_and(|s| s == "train")).collect();
     let mut out = Vec::new();
     for (i, (line, row)) in train.iter().enumerate() {
         let get = |c| t.field(row, *line, c);
