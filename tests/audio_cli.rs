@@ -27,9 +27,14 @@ fn analyze_demo_json_has_the_documented_fields_and_frames_file_has_every_frame()
     let downbeats = v["downbeats"].as_array().unwrap();
     assert!(beats.len() > 100 && !v["onsets"].as_array().unwrap().is_empty());
     assert!(!downbeats.is_empty() && downbeats.len() < beats.len());
-    let lines = std::fs::read_to_string(&frames).unwrap().lines().count() as u64;
+    let text = std::fs::read_to_string(&frames).unwrap();
+    let lines = text.lines().count() as u64;
     assert_eq!(lines, v["frames"].as_u64().unwrap());
     assert!((lines as f64 - dur * 30.0).abs() <= 2.0, "{lines} frames for {dur} s at 30 fps");
+    // The frames are the streamed ones: past the mood tracker's first window each has a label.
+    let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
+    let label = last["mood"]["label"].as_str().unwrap();
+    assert!(["happy", "sad", "angry"].contains(&label), "mood of the last frame: {label}");
 }
 
 /// Exit code 2 and a single line on stderr that names `what`.

@@ -6,6 +6,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use raybeat::audio::midi_truth::midi_truth;
 use raybeat::audio::score;
 use raybeat::audio::{analyze, decode_file, demo_song, AnalyzerConfig, DecodedAudio};
+use raybeat::pipeline::analyze_frames;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -26,7 +27,8 @@ pub struct AnalyzeArgs {
     /// Print one JSON object (duration_s, sample_rate, channels, tempo_bpm, confidence, beats, onsets, ...)
     #[arg(long)]
     pub json: bool,
-    /// Write every frame as one JSON object per line to this file
+    /// Write every frame as one JSON object per line to this file: the frames the server
+    /// streams, with the mood and visual configuration filled in (slower than the plain analysis)
     #[arg(long, value_name = "OUT.jsonl")]
     pub frames: Option<PathBuf>,
     /// Score the result against this MIDI file's beats and note onsets (for songs rendered
@@ -65,7 +67,10 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     } else {
         ProgressBar::hidden()
     };
-    let song = analyze(&audio, &cfg, &mut |p| bar.set_position((p * 1000.0) as u64))?;
+    let mut progress = |p: f32| bar.set_position((p * 1000.0) as u64);
+    // The mood tracker only changes the frames' mood fields, so the summary (beats, onsets,
+    // tempo) is the same either way; it runs only when the frames are written.
+    let song = if args.frames.is_some() { analyze_frames(&audio, &cfg, &mut progress)? } else { analyze(&audio, &cfg, &mut progress)? };
     bar.finish_and_clear();
     if let Some(path) = &args.frames {
         let f = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
