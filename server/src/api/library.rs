@@ -29,6 +29,19 @@ pub enum SongStatus {
     Failed(String),
 }
 
+/// Runs a background decode or analysis so that a panic in it (a decoder bug on a hostile
+/// file, say) marks that one song failed instead of leaving it "analyzing" for ever.
+fn contain_panic<T>(what: &str, f: impl FnOnce() -> crate::Result<T>) -> crate::Result<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        let why = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown cause".into());
+        Err(crate::Error::Internal(format!("{what} failed unexpectedly: {why}")))
+    })
+}
+
 pub struct Song {
     pub id: String,
     pub title: String,
@@ -208,7 +221,7 @@ impl Library {
         };
         self.songs.write().unwrap().insert(id.clone(), song);
         let lib = Arc::clone(self);
-        tokio::task::spawn_blocking(move || match decode::decode_file(&path) {
+        tokio::task::spawn_blocking(move || match contain_panic("decoding", || decode::decode_file(&path)) {
             Ok(audio) => {
                 if let Some(s) = lib.songs.write().unwrap().get_mut(&id) {
                     s.duration_s = Some(audio.duration_s());
@@ -242,11 +255,13 @@ impl Library {
 
     fn analyze(&self, id: &str, audio: DecodedAudio) {
         let mut last = -1.0f32;
-        let result = pipeline::analyze_song(&audio, &self.cfg, &mut |p| {
-            if p - last >= 0.05 {
-                last = p;
-                self.set_status(id, SongStatus::Analyzing(p.min(0.99)));
-            }
+        let result = contain_panic("analysis", || {
+            pipeline::analyze_song(&audio, &self.cfg, &mut |p| {
+                if p - last >= 0.05 {
+                    last = p;
+                    self.set_status(id, SongStatus::Analyzing(p.min(0.99)));
+                }
+            })
         });
         match result {
             Ok(data) => self.set_status(id, SongStatus::Ready(Arc::new(data))),
@@ -273,5 +288,18 @@ impl Library {
             self.add_file(id, stem.to_string(), kind, p.clone());
         }
         Ok(paths.len())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::contain_panic;
+
+    #[test]
+    fn a_panicking_background_job_becomes_an_error_naming_the_job_and_the_cause() {
+        let r: crate::Result<()> = contain_panic("analysis", || panic!("index out of bounds"));
+        let msg = r.unwrap_err().to_string();
+        assert!(msg.contains("analysis failed unexpectedly: index out of bounds"), "{msg}");
+        assert_eq!(contain_panic("decoding", || Ok(7)).unwrap(), 7);
     }
 }
