@@ -1,9 +1,9 @@
 //! Cone marching on against off for every scene at 160x90 on the software adapter, at the
 //! golden images' two song times: the prepass must be conservative and the image the same
-//! within the issue's bound (<= 0.1% of pixels over 2/255). Six scenes do not meet that bound
-//! yet (docs/render.md, "Cone marching", says why, measured): for them the test pins the
-//! difference this version reaches (0.19-0.69% at 160x90), so a regression fails, and the
-//! target stays open in the docs rather than being loosened there.
+//! within the issue's bound (<= 0.1% of pixels over 2/255). Two scenes do not meet that
+//! bound yet (docs/render.md, "Cone marching", says why, measured): for them the test pins
+//! the difference this version reaches (0.15-0.69% at 160x90), so a regression fails, and
+//! the target stays open in the docs rather than being loosened there.
 
 #[path = "golden/support.rs"]
 mod support;
@@ -18,7 +18,7 @@ use support::{frame, renderer, H, W};
 /// * same image (the issue's bound): at most 0.1% of the pixels differ by more than 2/255
 ///   in any channel.
 const CONE_MAX_FRAC_OVER: f64 = 0.001;
-/// Regression floor for the scenes over the issue's bound (measured maximum 0.69%).
+/// Regression floor for the scenes over the issue's bound (measured maximum 0.68%, mandelbulb).
 const CONE_PINNED_FRAC_OVER: f64 = 0.0075;
 const CONE_OVER: u8 = 2;
 
@@ -77,7 +77,10 @@ macro_rules! scene_tests {
     )*};
 }
 
-// Within the issue's bound.
-scene_tests!(CONE_MAX_FRAC_OVER => sierpinski, cube_minus_sphere, twisted_tower);
+// Within the issue's bound. menger and lattice joined once the hit refinement converged
+// inside its bracket, metaballs once a ray leaving through the far plane samples it (glow),
+// synthwave once the step cap counted only samples near a surface; docs/render.md, "Why
+// cone on and off differed", items 3 to 5.
+scene_tests!(CONE_MAX_FRAC_OVER => sierpinski, cube_minus_sphere, twisted_tower, menger, lattice, metaballs, synthwave);
 // Over it (target not met, see docs/render.md): pinned at what this version reaches.
-scene_tests!(CONE_PINNED_FRAC_OVER => menger, mandelbulb, lattice, synthwave, spectrum_bars, metaballs);
+scene_tests!(CONE_PINNED_FRAC_OVER => mandelbulb, spectrum_bars);

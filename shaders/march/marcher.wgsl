@@ -16,8 +16,9 @@
 
 // Marching stops when g falls below this many pixel footprints (then refinement starts).
 const HIT_TOL_PX: f32 = 0.1;
-// Evaluations after that to converge onto the crossing of g.
-const REFINE_STEPS: u32 = 4u;
+// Evaluations after that to converge onto the crossing of g (Illinois; converged to f32
+// precision on most hits, so the hit no longer depends on the bracket it started from).
+const REFINE_STEPS: u32 = 6u;
 // Refinement ends early once |g| is below this many footprints at a point inside a bracket.
 const CONVERGED_PX: f32 = 1e-5;
 // Over-relaxed steps (omega * g), checked: if the free balls of two samples do not overlap
@@ -25,6 +26,8 @@ const CONVERGED_PX: f32 = 1e-5;
 // that once passed close to an edge still over-relaxes later, e.g. skimming a far floor).
 const OVER_RELAX: f32 = 1.6;
 const OMEGA_RECOVERY: f32 = 0.05;
+// A ray may take this many times max steps in all, counting samples far from surfaces.
+const FAR_STEPS_FACTOR: u32 = 2u;
 
 struct Hit {
     t: f32,          // distance along the ray of the hit (or where marching stopped)
@@ -56,9 +59,22 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
     var g_prev = 1e9;
     var step_prev = 0.0;
     var omega = OVER_RELAX;
-    var i = 0u;
+    // The step cap counts only samples near a surface, where the threshold marcher's steps
+    // shrink: g below the glow reach (at least 1 footprint), i.e. d within the cone's reach
+    // (hit + glow footprints). Along every ray, the segment the cone prepass skips keeps d
+    // at least that far from any surface, so the near count, and with it where a ray that
+    // runs out of steps stops, is the same with the prepass on or off (counting all samples
+    // let a cone-on ray skimming a far floor go further). Far samples are capped too, at
+    // FAR_STEPS_FACTOR times as many in all, so no ray marches for ever.
+    var near_px = 1.0;
+    if (dot(globals.glow.rgb, vec3<f32>(1.0)) > 0.0) {
+        near_px = max(globals.glow.w, 1.0);
+    }
+    let all_steps = FAR_STEPS_FACTOR * max_steps;
+    var i = 0u;      // all evaluations
+    var near = 0u;   // evaluations near a surface (what max_steps caps)
     loop {
-        if (i >= max_steps || t > max_dist) {
+        if (near >= max_steps || i >= all_steps || t > max_dist) {
             break;
         }
         let fp = footprint(path0 + t);
@@ -67,6 +83,9 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
         i = i + 1u;
         h.min_ratio = min(h.min_ratio, d / fp);
         let g = d - eps_px * fp;
+        if (g < near_px * fp) {
+            near = near + 1u;
+        }
         if (omega > 1.0 && step_prev > (g_prev + max(g, 0.0)) * step_scale) {
             // The over-relaxed step left a gap not covered by the two free balls: undo it.
             omega = 1.0;
@@ -102,7 +121,7 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
             var side = 0;
             var probes = 0u;
             loop {
-                if (probes >= REFINE_STEPS || i >= max_steps) {
+                if (probes >= REFINE_STEPS || near >= max_steps || i >= all_steps) {
                     break;
                 }
                 let safe = lo + max(g_lo, 0.0) * step_scale;
@@ -124,6 +143,7 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
                 g_detail = footprint(path0 + tn);
                 let dn = map(ro + rd * tn);
                 i = i + 1u;
+                near = near + 1u;
                 probes = probes + 1u;
                 let gn = threshold_gap(dn, path0 + tn, eps_px);
                 h.min_ratio = min(h.min_ratio, dn / footprint(path0 + tn));
@@ -141,8 +161,17 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
                         g_lo = 0.5 * g_lo;
                     }
                     side = -1;
-                } else if (tn - gn * step_scale <= safe) {
-                    // The probe's free ball joins the free segment: [lo, tn] is free.
+                } else if (hi >= 0.0 || tn - gn * step_scale <= safe) {
+                    // Before a bracket exists: the probe's free ball joins the free segment,
+                    // so [lo, tn] is free. Inside a bracket [lo, hi] (g(lo) > 0 > g(hi), lo
+                    // within 0.1 footprints of the threshold and hi a probe at most about
+                    // 0.4 footprints further, unless the field broke its declared bound and
+                    // the bracket is the last step) g(tn) > 0 moves lo to tn without that
+                    // proof: at oblique incidence the balls rarely overlap, and stopping
+                    // there left the hit at a regula falsi estimate that depended on the
+                    // bracket, i.e. on where the ray started. Skipped could only be an entry
+                    // and exit of the threshold both inside the bracket, a sub-footprint
+                    // sliver; the hit still moves by less than the bracket.
                     tp = lo;
                     gp = g_lo;
                     lo = tn;
@@ -179,7 +208,20 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
         t = t + step_prev;
     }
     h.t = min(t, max_dist);
-    if (i >= max_steps && t <= max_dist) {
+    if (t > max_dist && path0 == 0.0 && dot(globals.glow.rgb, vec3<f32>(1.0)) > 0.0) {
+        // Left through the far plane. A ray that descends towards a floor has d / footprint
+        // falling all the way to the far plane, so its sampled minimum (the glow) would be
+        // that of its last sample, whose place depends on where the ray started. Sample the
+        // far end itself, where the last free ball (field Lipschitz constant L = 1 / step
+        // scale) leaves glow possible there.
+        let fp_end = footprint(max_dist);
+        let d_last = g_prev + eps_px * footprint(path0 + t_prev);
+        if (d_last - (max_dist - t_prev) / globals.march.w < globals.glow.w * fp_end) {
+            g_detail = fp_end;
+            h.min_ratio = min(h.min_ratio, map(ro + rd * max_dist) / fp_end);
+        }
+    }
+    if ((near >= max_steps || i >= all_steps) && t <= max_dist) {
         // Out of steps (grazing rays): count primary rays; call it a hit only when close.
         if (path0 == 0.0) {
             g_counts[STAT_EXHAUSTED] += 1u;
