@@ -658,10 +658,35 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
     }
 }
 
+/// The whole-file beat list ends where the music ends: beats later than half a beat period
+/// (the median inter-beat interval) after the file's last onset are dropped.
+///
+/// The live clock free-runs through quiet passages on purpose (a visualiser keeps time through
+/// a break), so it also ticks through a song's reverb tail and trailing silence. Offline the
+/// whole file is known: a mid-song break is followed by onsets and keeps its beats, but beats
+/// after the last onset of the file mark nothing one hears. Half a period is the largest
+/// distance at which a beat is still nearer the last onset than any other grid point is, so
+/// the beat that last onset belongs to (on time or up to half a beat late) is kept. The
+/// frames are not touched: they are the live output, and stay equal to it bit for bit.
+/// Without onsets (or under two beats) the list is left as it is: there is no end to find.
+pub fn trim_beats_after_the_music(beats: &mut Vec<f64>, onsets: &[f64]) {
+    let Some(&last_onset) = onsets.iter().max_by(|a, b| a.total_cmp(b)) else { return };
+    if beats.len() < 2 {
+        return;
+    }
+    let mut ibis: Vec<f64> = beats.windows(2).map(|w| w[1] - w[0]).collect();
+    ibis.sort_by(|a, b| a.total_cmp(b));
+    let period = ibis[ibis.len() / 2];
+    let end = last_onset + 0.5 * period;
+    beats.retain(|&b| b <= end);
+}
+
 /// The result of analysing a whole file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SongAnalysis {
     pub frames: Vec<ParamFrame>,
+    /// Beat times of the whole file: the live frames' beats up to the end of the music
+    /// ([`trim_beats_after_the_music`]); the frames themselves keep every beat the clock ticked.
     pub beats: Vec<f64>,
     /// The beats the tracker placed at a bar start (as the frames' `bar_phase` saw them then).
     pub downbeats: Vec<f64>,
@@ -694,6 +719,7 @@ pub fn analyze(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn Fn
     frames.extend(an.finish());
     beats.extend(an.take_beats());
     let onsets: Vec<f64> = frames.iter().flat_map(|f| f.onset_times.iter().copied()).collect();
+    trim_beats_after_the_music(&mut beats, &onsets);
     let downbeats: Vec<f64> = frames
         .iter()
         .filter(|f| f.beat.on_beat && f.beat.index >= 0 && (4.0 * f.beat.bar_phase + 1e-4).floor() == 0.0)
