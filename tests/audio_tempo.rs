@@ -98,7 +98,38 @@ fn frame_beat_fields_are_consistent() {
         }
         last_index = f.beat.index;
     }
-    assert_eq!(s.frames.iter().filter(|f| f.beat.on_beat).count(), s.beats.len());
+    // The offline list is the live beats up to the end of the music (it may end earlier).
+    let ticked: Vec<f64> = s.frames.iter().filter(|f| f.beat.on_beat).map(|f| f.beat.index as f64).collect();
+    assert!(s.beats.len() <= ticked.len() && s.beats.len() + 1 >= ticked.len(), "{} beats, {} ticked", s.beats.len(), ticked.len());
+}
+
+#[test]
+fn offline_beats_end_half_a_beat_after_the_last_onset_while_the_live_clock_runs_on() {
+    // 20 s of 120 BPM clicks, then 10 s of silence (a song's end: no onset follows).
+    let truth = beat_times(120.0, 0.2, 20.0);
+    let last_click = *truth.last().unwrap();
+    let s = run(&clicks(44_100, 30.0, &truth, 0.5), &AnalyzerConfig::default());
+    let last_onset = s.onsets.iter().copied().fold(f64::MIN, f64::max);
+    assert!((last_onset - last_click).abs() < 0.03, "last onset {last_onset}, last click {last_click}");
+    let last_beat = *s.beats.last().unwrap();
+    assert!(last_beat <= last_onset + 0.5 * 0.5, "offline beat at {last_beat}, last onset {last_onset}");
+    assert!((last_beat - last_click).abs() < 0.07, "the last click's beat was dropped: last beat {last_beat}");
+    assert_eq!(beat_f(&truth, &s.beats), 1.0);
+    // The frames are the live output: their clock keeps ticking through the silence.
+    let live_after = s.frames.iter().filter(|f| f.beat.on_beat && f.time > last_click + 1.0).count();
+    assert!(live_after >= 15, "live clock stopped: {live_after} beats in the last 9 s");
+}
+
+#[test]
+fn trimming_the_beat_list_needs_onsets_and_keeps_beats_before_the_last_one() {
+    let beats: Vec<f64> = (0..20).map(|i| i as f64 * 0.5).collect();
+    let mut none = beats.clone();
+    raybeat::audio::analyzer::trim_beats_after_the_music(&mut none, &[]);
+    assert_eq!(none, beats, "no onsets: no end of the music to find");
+    let mut cut = beats.clone();
+    // last onset 0.2 s after the beat at 5.0 s: the 5.0 beat stays, 5.5 (0.3 s after) goes
+    raybeat::audio::analyzer::trim_beats_after_the_music(&mut cut, &[1.0, 3.0, 5.2]);
+    assert_eq!(cut, beats[..=10].to_vec());
 }
 
 #[test]
