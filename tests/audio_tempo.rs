@@ -98,9 +98,10 @@ fn frame_beat_fields_are_consistent() {
         }
         last_index = f.beat.index;
     }
-    // The offline list is the live beats up to the end of the music (it may end earlier).
-    let ticked: Vec<f64> = s.frames.iter().filter(|f| f.beat.on_beat).map(|f| f.beat.index as f64).collect();
-    assert!(s.beats.len() <= ticked.len() && s.beats.len() + 1 >= ticked.len(), "{} beats, {} ticked", s.beats.len(), ticked.len());
+    // The offline list is the live beats up to the end of the music: the clicks run to 0.3 s
+    // before the end of the file, so at most the one beat after the last click is dropped.
+    let ticked = s.frames.iter().filter(|f| f.beat.on_beat).count();
+    assert!(s.beats.len() <= ticked && s.beats.len() + 1 >= ticked, "{} beats, {ticked} ticked", s.beats.len());
 }
 
 #[test]
