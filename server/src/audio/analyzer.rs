@@ -150,6 +150,13 @@ pub struct Analyzer {
     beat_index: i64,
     last_beat: Option<f64>,
     seq_trigger: Vec<Option<f64>>,
+    /// Every frame's `lfos` map: the LFO and sequencer names with placeholder values, cloned
+    /// per frame (inserting the names one by one searched and rebalanced the map every frame).
+    lfo_keys: std::collections::BTreeMap<String, f32>,
+    /// Per LFO, then per sequencer: the position of its name in `lfo_keys` (sorted order).
+    lfo_slot: Vec<usize>,
+    /// This frame's values by position in `lfo_keys` (scratch).
+    lfo_vals: Vec<f32>,
     lock_bpm: Option<f32>,
     beat_log: Vec<f64>,
     sanitised: u64,
@@ -178,6 +185,10 @@ impl Analyzer {
         });
         let max_frame = (sample_rate as f64 / cfg.fps as f64).ceil() as usize + 1;
         let env = Envelope::new(cfg.level_attack_s, cfg.level_release_s);
+        let names = || cfg.lfos.iter().map(|l| &l.name).chain(cfg.sequencers.iter().map(|s| &s.name));
+        let lfo_keys: std::collections::BTreeMap<String, f32> = names().map(|n| (n.clone(), 0.0)).collect();
+        // a name's position among the sorted keys is the number of keys before it
+        let lfo_slot: Vec<usize> = names().map(|n| lfo_keys.range::<String, _>(..n.clone()).count()).collect();
         let mut a = Analyzer {
             sample_rate,
             channels,
@@ -209,6 +220,9 @@ impl Analyzer {
             beat_index: -1,
             last_beat: None,
             seq_trigger: vec![None; cfg.sequencers.len()],
+            lfo_vals: vec![0.0; lfo_keys.len()],
+            lfo_keys,
+            lfo_slot,
             lock_bpm: cfg.lock_bpm,
             beat_log: Vec::new(),
             sanitised: 0,
@@ -506,12 +520,18 @@ impl Analyzer {
         };
         // LFO periods are in bars: count beats from the bar start
         let beat_pos = if self.beat_index >= 0 { (self.beat_index - self.downbeat.slot() as i64) as f64 + phase as f64 } else { 0.0 };
-        for l in &self.cfg.lfos {
-            frame.lfos.insert(l.name.clone(), lfo::lfo_value(l, beat_pos));
+        // Written in the order the names were inserted before, so a repeated name keeps the
+        // later value as an insert would.
+        let (lfos, seqs) = self.lfo_slot.split_at(self.cfg.lfos.len());
+        for (l, &slot) in self.cfg.lfos.iter().zip(lfos) {
+            self.lfo_vals[slot] = lfo::lfo_value(l, beat_pos);
         }
-        for (i, s) in self.cfg.sequencers.iter().enumerate() {
-            let since = self.seq_trigger[i].map(|t| te - t);
-            frame.lfos.insert(s.name.clone(), lfo::sequencer_env(s, since));
+        for ((s, &slot), trig) in self.cfg.sequencers.iter().zip(seqs).zip(&self.seq_trigger) {
+            self.lfo_vals[slot] = lfo::sequencer_env(s, trig.map(|t| te - t));
+        }
+        frame.lfos = self.lfo_keys.clone();
+        for (v, x) in frame.lfos.values_mut().zip(&self.lfo_vals) {
+            *v = *x;
         }
 
         self.acc.sum_sq = [[0.0; SQ_LANES]; 2];
@@ -556,10 +576,27 @@ fn add_squares(sq: &mut [[f64; SQ_LANES]; 2], t0: u64, run: &[f32], ch: usize) {
     let body_frames = (frames - head) / SQ_LANES * SQ_LANES;
     let body = &run[head * ch..(head + body_frames) * ch];
     let [left, right] = sq;
-    for c in body.chunks_exact(SQ_LANES * ch) {
+    if ch == 2 {
+        // Lane l as one (left, right) pair: each sample frame's two channels are adjacent in
+        // the input, so a pair is one two-wide load, convert, multiply and add (with the
+        // lanes apart the compiler gathered every sample on its own). Each lane adds the same
+        // values in the same order as below.
+        let mut pairs: [[f64; 2]; SQ_LANES] = std::array::from_fn(|l| [left[l], right[l]]);
+        for c in body.chunks_exact(SQ_LANES * 2) {
+            for l in 0..SQ_LANES {
+                pairs[l][0] += sqr(c[2 * l]);
+                pairs[l][1] += sqr(c[2 * l + 1]);
+            }
+        }
         for l in 0..SQ_LANES {
-            left[l] += sqr(c[l * ch]);
-            right[l] += sqr(c[l * ch + ch - 1]);
+            [left[l], right[l]] = pairs[l];
+        }
+    } else {
+        for c in body.chunks_exact(SQ_LANES * ch) {
+            for l in 0..SQ_LANES {
+                left[l] += sqr(c[l * ch]);
+                right[l] += sqr(c[l * ch + ch - 1]);
+            }
         }
     }
     for j in head + body_frames..frames {

@@ -191,6 +191,11 @@ pub struct BandMap {
     tilt: Vec<f32>,
     /// Per band: false when the band lies above Nyquist (always 0).
     valid: Vec<bool>,
+    /// Per band: amplitudes below this map to exactly 0 ([`amp_to_unit`] clamps them), so
+    /// their `log10` is skipped (a third of the bands of a typical song's frames). The bound
+    /// sits 0.0009 dB under the floor, far beyond the few 1e-5 dB of f32 rounding in the
+    /// dB mapping, so no amplitude that maps above 0 is below it.
+    zero_below: Vec<f32>,
 }
 
 /// Edges of the display bands in Hz (`NUM_BANDS + 1` values).
@@ -219,22 +224,36 @@ impl BandMap {
             tilt.push(TILT_DB_PER_OCT * (fc / 1000.0).log2());
             valid.push(fc < nyq);
         }
-        BandMap { ranges, centre_bin, tilt, valid }
+        let zero_below = tilt.iter().map(|t| (10f64.powf((FLOOR_DB - t) as f64 / 20.0) * 0.9999) as f32).collect();
+        BandMap { ranges, centre_bin, tilt, valid, zero_below }
     }
 
     /// Fills `out` (64 values) with band amplitudes mapped to 0..1.
     pub fn bands(&self, mags: &[f32], out: &mut [f32]) {
         for b in 0..NUM_BANDS {
-            out[b] = if self.valid[b] { amp_to_unit(self.band_amp(mags, b), self.tilt[b]) } else { 0.0 };
+            out[b] = if self.valid[b] {
+                let a = self.band_amp(mags, b);
+                if a < self.zero_below[b] { 0.0 } else { amp_to_unit(a, self.tilt[b]) }
+            } else {
+                0.0
+            };
         }
     }
 
     /// Linear band amplitude (before the dB mapping).
+    #[inline]
     pub fn band_amp(&self, mags: &[f32], b: usize) -> f32 {
         let (first, last) = self.ranges[b];
         if first < last && last <= mags.len() {
-            // in lanes: the same maximum, without a chain of dependent comparisons
-            super::lanes::max_from_zero(&mags[first..last])
+            let bins = &mags[first..last];
+            if bins.len() < 8 {
+                // the narrow bands: a plain fold (the lanes' set-up and reduction cost more
+                // than a few comparisons); a maximum is the same in any order
+                bins.iter().fold(0.0f32, |m, &x| if x > m { x } else { m })
+            } else {
+                // in lanes: the same maximum, without a chain of dependent comparisons
+                super::lanes::max_from_zero(bins)
+            }
         } else {
             let c = self.centre_bin[b];
             let i = c.floor() as usize;
@@ -337,6 +356,27 @@ mod tests {
             assert_eq!(best, b, "{f:.1} Hz peaked in band {best}, expected {b}");
             assert!(out[b] > 0.8, "band value {}", out[b]);
         }
+    }
+
+    #[test]
+    fn skipping_the_log_below_the_floor_gives_amp_to_units_value_bit_for_bit() {
+        // Amplitudes in a narrow sweep around every band's bound, and far below and above it:
+        // the short cut in `bands` must give exactly what the full mapping gives.
+        let map = BandMap::new(44_100, 2048);
+        let mut checked_zero = 0;
+        for b in 0..NUM_BANDS {
+            let z = map.zero_below[b];
+            for i in -2000..=2000 {
+                for a in [z * (1.0 + i as f32 * 1e-6), z * 1e-3, z * 1e-9, 0.0] {
+                    let full = amp_to_unit(a, map.tilt[b]);
+                    if a < z {
+                        assert_eq!(full.to_bits(), 0.0f32.to_bits(), "band {b} amp {a:e} maps to {full}");
+                        checked_zero += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked_zero > 4000 * NUM_BANDS);
     }
 
     #[test]
