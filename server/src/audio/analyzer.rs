@@ -664,9 +664,12 @@ pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
             }
             start = bounds[4];
             let a: [usize; 4] = std::array::from_fn(|k| bounds[k]);
-            let mut best: [f32; 4] = std::array::from_fn(|k| samples[a[k]]);
+            // each point's first `len` samples as one slice (a slice holds at least `len`):
+            // one bounds check per point instead of one per sample
+            let segs: [&[f32]; 4] = std::array::from_fn(|k| &samples[a[k]..a[k] + len]);
+            let mut best: [f32; 4] = std::array::from_fn(|k| segs[k][0]);
             for j in 1..len {
-                let s: [f32; 4] = std::array::from_fn(|k| samples[a[k] + j]);
+                let s: [f32; 4] = std::array::from_fn(|k| segs[k][j]);
                 for k in 0..4 {
                     best[k] = louder(s[k], best[k]);
                 }
