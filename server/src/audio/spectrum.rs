@@ -142,26 +142,24 @@ impl Spectrum {
         let first = self.output[0];
         self.mags[0] = mag(first.re + first.im, 0.0);
         self.mags[half] = mag(first.re - first.im, 0.0);
-        // Bins k = 1..=pairs pair with n/2 - k. Gathered into plain arrays first so that the
-        // arithmetic below runs four pairs at a time.
+        // Bins k = 1..=pairs pair with n/2 - k: read straight from the FFT output (the
+        // compiler de-interleaves and reverses four pairs at a time in registers; a separate
+        // gather into plain arrays first cost a store and a load per value).
         let pairs = self.tw_re.len();
-        let [xr, xi, yr, yi] = &mut self.soa;
+        let [xr, _, yr, _] = &mut self.soa;
         let xs = self.output[1..=pairs].iter();
         let ys = self.output[half - pairs..half].iter().rev();
-        for ((x, y), ((xr, xi), (yr, yi))) in xs.zip(ys).zip(xr.iter_mut().zip(xi.iter_mut()).zip(yr.iter_mut().zip(yi.iter_mut()))) {
-            (*xr, *xi, *yr, *yi) = (x.re, x.im, y.re, y.im);
-        }
-        let (twr, twi) = (&self.tw_re, &self.tw_im);
-        for k in 0..pairs {
-            let (sum_re, sum_im) = (xr[k] + yr[k], xi[k] + yi[k]);
-            let (diff_re, diff_im) = (xr[k] - yr[k], xi[k] - yi[k]);
+        let tws = self.tw_re.iter().zip(&self.tw_im);
+        for ((x, y), ((xr, yr), (&twr, &twi))) in xs.zip(ys).zip(xr.iter_mut().zip(yr.iter_mut()).zip(tws)) {
+            let (sum_re, sum_im) = (x.re + y.re, x.im + y.im);
+            let (diff_re, diff_im) = (x.re - y.re, x.im - y.im);
             let half_sum_re = 0.5 * sum_re;
             let half_diff_im = 0.5 * diff_im;
-            let tw_re = sum_im * twr[k] + diff_re * twi[k];
-            let tw_im = sum_im * twi[k] - diff_re * twr[k];
-            // results overwrite the inputs: bin k into xr, bin n/2 - k into yr
-            xr[k] = mag(half_sum_re + tw_re, half_diff_im + tw_im);
-            yr[k] = mag(half_sum_re - tw_re, tw_im - half_diff_im);
+            let tw_re = sum_im * twr + diff_re * twi;
+            let tw_im = sum_im * twi - diff_re * twr;
+            // bin k into xr, bin n/2 - k into yr
+            *xr = mag(half_sum_re + tw_re, half_diff_im + tw_im);
+            *yr = mag(half_sum_re - tw_re, tw_im - half_diff_im);
         }
         self.mags[1..=pairs].copy_from_slice(xr);
         for (m, y) in self.mags[half - pairs..half].iter_mut().rev().zip(yr.iter()) {
