@@ -15,6 +15,7 @@ use super::beat::{BeatConfig, BeatTracker};
 use super::downbeat::{DownbeatConfig, DownbeatTracker};
 use super::decode::{validate_format, DecodedAudio};
 use super::envelope::{Envelope, Transient, TransientConfig};
+use super::harmony::{HarmonicCue, HarmonyConfig};
 use super::lfo::{self, LfoConfig, SequencerConfig};
 use super::onset::{OnsetConfig, OnsetDetector};
 use super::spectrum::{amp_to_unit, BandMap, Spectrum};
@@ -48,6 +49,8 @@ pub struct AnalyzerConfig {
     pub tempo: TempoConfig,
     pub beat: BeatConfig,
     pub downbeat: DownbeatConfig,
+    /// The harmonic-change check on the tempo's octave doubling.
+    pub harmony: HarmonyConfig,
     pub lfos: Vec<LfoConfig>,
     pub sequencers: Vec<SequencerConfig>,
 }
@@ -65,6 +68,7 @@ impl Default for AnalyzerConfig {
             tempo: TempoConfig::default(),
             beat: BeatConfig::default(),
             downbeat: DownbeatConfig::default(),
+            harmony: HarmonyConfig::default(),
             lfos: lfo::default_lfos(),
             sequencers: lfo::default_sequencers(),
         }
@@ -102,6 +106,10 @@ impl AnalyzerConfig {
         if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0) {
             return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300 and memory_s > 0"));
         }
+        let h = &self.harmony;
+        if !(h.contrast.is_finite() && h.contrast >= 1.0 && h.release.is_finite() && h.release >= 1.0 && (1..=64).contains(&h.beats) && h.min_change.is_finite()) {
+            return Err(Error::bad_input("harmony", "needs contrast >= 1, release >= 1, 1 <= beats <= 64, finite min_change"));
+        }
         for l in &self.lfos {
             if !(l.period_bars.is_finite() && l.period_bars > 0.0 && l.min.is_finite() && l.max.is_finite()) {
                 return Err(Error::bad_input(format!("lfo {}", l.name), "period_bars must be > 0, range finite"));
@@ -137,6 +145,9 @@ pub struct Analyzer {
     tempo: TempoEstimator,
     beat: BeatTracker,
     downbeat: DownbeatTracker,
+    harmony: HarmonicCue,
+    /// The harmonic cue put the beat at the undoubled tempo (see [`super::harmony`]).
+    halved: bool,
     spectrum: Spectrum,
     bands: BandMap,
     group_bins: [(usize, usize); 4],
@@ -164,8 +175,9 @@ impl Analyzer {
         cfg.validate()?;
         let onset = OnsetDetector::new(sample_rate, cfg.onset);
         let onset_bins = onset.log_spectrum().len();
-        let ring_len = cfg.fft_size.max(onset.window()).next_power_of_two();
         let hop = onset.hop();
+        let harmony = HarmonicCue::new(sample_rate, hop, 60.0 / cfg.tempo.min_bpm as f64, cfg.harmony);
+        let ring_len = cfg.fft_size.max(onset.window()).max(harmony.window()).next_power_of_two();
         let hop_s = hop as f64 / sample_rate as f64;
         let tempo = TempoEstimator::new(1.0 / hop_s, cfg.tempo);
         let beat = BeatTracker::new(hop_s, onset.time_offset_s(), 60.0 / cfg.tempo.min_bpm.min(30.0) as f64, cfg.beat);
@@ -190,6 +202,8 @@ impl Analyzer {
             tempo,
             beat,
             downbeat: DownbeatTracker::new(onset_bins, cfg.downbeat),
+            harmony,
+            halved: false,
             spectrum: Spectrum::new(cfg.fft_size),
             bands: BandMap::new(sample_rate, cfg.fft_size),
             group_bins,
@@ -406,6 +420,13 @@ impl Analyzer {
         (&ring[start..start + first], &ring[..n - first])
     }
 
+    /// The tempo the beat clock follows: the user's lock, else the estimate (undoubled where
+    /// the harmonic cue put the beat there).
+    fn followed_bpm(&self) -> Option<f32> {
+        let est = if self.halved { self.tempo.undoubled_bpm.or(self.tempo.bpm) } else { self.tempo.bpm };
+        self.lock_bpm.or(est)
+    }
+
     fn onset_hop(&mut self) {
         self.next_hop_end += self.onset.hop() as u64;
         let now = self.total as f64 / self.sample_rate as f64;
@@ -417,8 +438,19 @@ impl Analyzer {
         self.acc.onset_strength = self.acc.onset_strength.max(step.above);
         self.tempo.push(step.flux);
         self.downbeat.hop(self.onset.log_spectrum());
-        let bpm = self.lock_bpm.or(self.tempo.bpm);
+        if self.harmony.hop() {
+            let (older, newer) = Self::recent(&self.ring, self.total, self.harmony.window());
+            self.harmony.frame(older, newer);
+        }
+        let undoubled = self.tempo.undoubled_bpm.filter(|_| self.lock_bpm.is_none());
+        let bpm = self.followed_bpm();
         if let Some(bt) = self.beat.step(step.flux, now, bpm) {
+            let p0 = undoubled.map(|b| 60.0 / b as f64);
+            let v = self.harmony.judge(bt, p0);
+            self.halved = v.halve;
+            if let (true, Some(p0)) = (v.off_phase, p0) {
+                self.beat.shift_grid(-0.5 * p0);
+            }
             self.downbeat.beat();
             self.acc.beats.push(bt);
             if self.beat_log.len() >= BEAT_LOG_CAP {
@@ -482,7 +514,7 @@ impl Analyzer {
         }
         self.acc.beats.clear();
         let locked = self.lock_bpm.is_some();
-        let bpm = self.lock_bpm.or(self.tempo.bpm);
+        let bpm = self.followed_bpm();
         let period = self.beat.period_s.max(1e-3);
         let (phase, pulse) = match self.last_beat {
             Some(lb) => {

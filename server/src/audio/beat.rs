@@ -117,6 +117,17 @@ impl BeatTracker {
         None
     }
 
+    /// Moves the followed grid by `by_s` (the harmonic cue's half-period phase correction,
+    /// [`super::harmony`]): the next beat falls on the moved grid, and the phase inertia then
+    /// holds the grid there against the onset profile's pull back to the other phase.
+    pub fn shift_grid(&mut self, by_s: f64) {
+        if let Some(lb) = self.last_beat {
+            let moved = lb + by_s;
+            self.last_beat = Some(moved);
+            self.anchor = Some(moved);
+        }
+    }
+
     /// Time of the most recent beat according to the phase profile, or None where the last
     /// beats hold no onset evidence.
     fn find_anchor(&mut self, p: f64) -> Option<f64> {

@@ -10,6 +10,7 @@ pub mod demo;
 pub mod downbeat;
 pub mod envelope;
 pub mod fast_ln;
+pub mod harmony;
 pub mod lanes;
 pub mod lfo;
 pub mod midi_truth;

@@ -97,6 +97,8 @@ pub struct TempoEstimator {
     /// Current estimate (the last good one when confidence drops).
     pub bpm: Option<f32>,
     pub confidence: f32,
+    /// With [`Self::bpm`]: the tempo before the octave check doubled it (None: not doubled).
+    pub undoubled_bpm: Option<f32>,
 }
 
 impl TempoEstimator {
@@ -120,6 +122,7 @@ impl TempoEstimator {
             refine_for: None,
             bpm: None,
             confidence: 0.0,
+            undoubled_bpm: None,
             cfg,
         };
         let (lo, hi) = t.search_range();
@@ -300,6 +303,7 @@ impl TempoEstimator {
         self.confidence = conf;
         if conf >= self.cfg.min_confidence {
             self.bpm = Some(bpm as f32);
+            self.undoubled_bpm = (bpm != fine).then_some(fine as f32);
         }
     }
 }

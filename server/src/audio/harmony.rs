@@ -1,0 +1,277 @@
+//! Harmonic change as a metrical-level and phase cue (after Goto & Muraoka's chord-change
+//! cue): chords and bass notes change on the beat far more often than on the off-beat, so a
+//! chroma-change signal sampled on the two half-beat grids of a candidate tempo tells which of
+//! them holds the beats, where onset strength alone may point at the off-beat.
+//!
+//! Used only to second-guess the tempo estimator's octave doubling: where the autocorrelation
+//! doubles a tempo `T0` (its off-beats are as strong as its beats, so the beat could be the
+//! eighth note) but the harmony changes clearly more on one of `T0`'s two half-beat grids than
+//! on the other, the beat is at `T0`, on that grid. A song whose tempo is not doubled is never
+//! touched, nor is one without a clear harmonic contrast (click tracks, drum loops).
+//!
+//! The signal: a 12-bin chroma of a Hann FFT of about 93 ms (4096 samples at 44.1 kHz) every
+//! two onset hops, from the bins in 60-2000 Hz (pitched instruments; each bin to its nearest
+//! pitch class), unit-normalised; change = 1 - cosine(chroma now, chroma 80 ms before). A grid
+//! position's change is the largest change in the 150 ms after it (the window ends after the
+//! note). All of it is causal: the analyzer feeds it hop by hop and asks only about the past.
+
+use super::spectrum::Spectrum;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct HarmonyConfig {
+    /// Off: the tempo estimator's doubling stands as it is.
+    pub enabled: bool,
+    /// A doubled tempo is halved when the mean change on one half-beat grid of the undoubled
+    /// tempo is at least `contrast` times that on the other ...
+    pub contrast: f32,
+    /// ... and stays halved until the contrast falls below `release` (hysteresis).
+    pub release: f32,
+    /// How many beats of the undoubled tempo (back from the last beat) are compared.
+    pub beats: usize,
+    /// Below this mean change on both grids there is no harmonic evidence (silence, drums).
+    pub min_change: f32,
+}
+
+impl Default for HarmonyConfig {
+    fn default() -> Self {
+        HarmonyConfig { enabled: true, contrast: 1.15, release: 1.05, beats: 12, min_change: 0.02 }
+    }
+}
+
+/// Seconds between two chroma frames compared by the change signal.
+const LAG_S: f64 = 0.08;
+/// A position's change is the largest in this many seconds after it.
+const AFTER_S: f64 = 0.15;
+/// Pitched range of the chroma.
+const LO_HZ: f32 = 60.0;
+const HI_HZ: f32 = 2000.0;
+
+/// What the harmonic cue says about the beat at the undoubled tempo.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Verdict {
+    /// The beat is at the undoubled tempo.
+    pub halve: bool,
+    /// The last emitted beat lies on the grid with less change: the beat is half an
+    /// undoubled period away from it.
+    pub off_phase: bool,
+}
+
+pub struct HarmonicCue {
+    cfg: HarmonyConfig,
+    sample_rate: f64,
+    spectrum: Spectrum,
+    /// (bin, pitch class) of every bin in the pitched range.
+    bins: Vec<(usize, u8)>,
+    /// Onset hops per chroma frame, and samples per chroma frame.
+    every: u32,
+    frame_samples: f64,
+    hops: u64,
+    /// The last `lag + 1` chroma vectors (ring), for the change against `lag` frames back.
+    chroma: Vec<[f32; 12]>,
+    lag: usize,
+    /// Change per chroma frame (ring, a power of two long), and the number of frames so far.
+    change: Vec<f32>,
+    frames: u64,
+    halved: bool,
+}
+
+impl HarmonicCue {
+    /// `hop`: onset hop in samples; `max_period_s`: the longest undoubled beat period asked about.
+    pub fn new(sample_rate: u32, hop: usize, max_period_s: f64, cfg: HarmonyConfig) -> Self {
+        let sr = sample_rate as f64;
+        let n = 1usize << ((0.093 * sr).log2().round().clamp(8.0, 16.0) as u32);
+        let every = ((0.0116 * sr / hop as f64).round() as u32).max(1);
+        let frame_samples = (every as usize * hop) as f64;
+        let bin_hz = sr / n as f64;
+        let bins = (1..n / 2)
+            .filter_map(|k| {
+                let hz = k as f64 * bin_hz;
+                ((LO_HZ as f64..=HI_HZ as f64).contains(&hz))
+                    .then(|| (k, ((12.0 * (hz / 440.0).log2()).round() as i64).rem_euclid(12) as u8))
+            })
+            .collect();
+        let lag = ((LAG_S * sr / frame_samples).round() as usize).max(1);
+        let keep = (((cfg.beats as f64 + 1.0) * max_period_s + 1.0) * sr / frame_samples).ceil() as usize;
+        HarmonicCue {
+            cfg,
+            sample_rate: sr,
+            spectrum: Spectrum::new(n),
+            bins,
+            every,
+            frame_samples,
+            hops: 0,
+            chroma: vec![[0.0; 12]; lag + 1],
+            lag,
+            change: vec![0.0; keep.next_power_of_two()],
+            frames: 0,
+            halved: false,
+        }
+    }
+
+    /// Samples of audio each chroma frame reads (the analyzer's ring must hold this many).
+    pub fn window(&self) -> usize {
+        self.spectrum.size()
+    }
+
+    pub fn config(&self) -> &HarmonyConfig {
+        &self.cfg
+    }
+
+    /// Called once per onset hop; returns true when it wants the newest [`Self::window`]
+    /// samples for a chroma frame (pass them to [`Self::frame`]).
+    pub fn hop(&mut self) -> bool {
+        self.hops += 1;
+        self.cfg.enabled && self.hops.is_multiple_of(self.every as u64)
+    }
+
+    /// One chroma frame from the newest samples (`older` then `newer`, as the analyzer's ring
+    /// holds them), ending at stream time `frames * frame_samples`.
+    pub fn frame(&mut self, older: &[f32], newer: &[f32]) {
+        let mags = self.spectrum.compute_from(older, newer);
+        let mut c = [0.0f32; 12];
+        for &(k, pc) in &self.bins {
+            c[pc as usize] += mags[k];
+        }
+        let norm = c.iter().map(|x| x * x).sum::<f32>().sqrt();
+        if norm > 1e-9 {
+            c.iter_mut().for_each(|x| *x /= norm);
+        } else {
+            c = [0.0; 12];
+        }
+        let slots = self.chroma.len();
+        let now = (self.frames as usize) % slots;
+        self.chroma[now] = c;
+        // the slot `lag` frames back is the one after `now` in a ring of lag + 1
+        let then = &self.chroma[(now + 1) % slots];
+        let past_norm = then.iter().map(|x| x * x).sum::<f32>();
+        let ch = if self.frames >= self.lag as u64 && norm > 1e-9 && past_norm > 0.5 {
+            1.0 - c.iter().zip(then).map(|(a, b)| a * b).sum::<f32>()
+        } else {
+            0.0
+        };
+        let m = self.change.len() - 1;
+        self.change[(self.frames as usize) & m] = ch.max(0.0);
+        self.frames += 1;
+    }
+
+    /// Stream time (s) at which chroma frame `j` ends.
+    fn end_time(&self, j: u64) -> f64 {
+        (j + 1) as f64 * self.frame_samples / self.sample_rate
+    }
+
+    /// Largest change of the frames ending in `[t, t + AFTER_S]`, or None if they are not all
+    /// in the stored history yet (or any more).
+    fn at(&self, t: f64) -> Option<f32> {
+        let per = self.frame_samples / self.sample_rate;
+        let j0 = ((t / per).ceil() - 1.0).max(0.0) as u64;
+        let j1 = ((t + AFTER_S) / per).floor() as i64 - 1;
+        let oldest = self.frames.saturating_sub(self.change.len() as u64);
+        if j1 < j0 as i64 || j1 as u64 >= self.frames || j0 < oldest {
+            return None;
+        }
+        debug_assert!(self.end_time(j0) >= t - 1e-9);
+        let m = self.change.len() - 1;
+        Some((j0..=j1 as u64).map(|j| self.change[(j as usize) & m]).fold(0.0, f32::max))
+    }
+
+    /// Verdict on a doubled tempo, asked when a beat is emitted: `last_beat` is its time,
+    /// `undoubled_s` the undoubled period. The grids compared are `last_beat - k P` and
+    /// `last_beat - k P + P / 2` for k = 1..=beats. Not doubled (or no evidence yet): no halving.
+    pub fn judge(&mut self, last_beat: f64, undoubled_s: Option<f64>) -> Verdict {
+        let keep = Verdict { halve: false, off_phase: false };
+        let Some(p) = undoubled_s.filter(|_| self.cfg.enabled) else {
+            self.halved = false;
+            return keep;
+        };
+        let (mut on, mut off) = (0.0f64, 0.0f64);
+        for k in 1..=self.cfg.beats {
+            let t = last_beat - k as f64 * p;
+            match (self.at(t), self.at(t + 0.5 * p)) {
+                (Some(a), Some(b)) => {
+                    on += a as f64;
+                    off += b as f64;
+                }
+                _ => return Verdict { halve: self.halved, off_phase: false },
+            }
+        }
+        let n = self.cfg.beats.max(1) as f64;
+        let (on, off) = (on / n, off / n);
+        if on.max(off) < self.cfg.min_change as f64 {
+            self.halved = false;
+            return keep;
+        }
+        let contrast = on.max(off) / on.min(off).max(1e-9);
+        let need = if self.halved { self.cfg.release } else { self.cfg.contrast } as f64;
+        self.halved = contrast >= need;
+        Verdict { halve: self.halved, off_phase: self.halved && off > on }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tone whose pitch changes every `period` seconds at `phase`, held in between.
+    fn chord_changes(sr: u32, secs: f64, period: f64, phase: f64) -> Vec<f32> {
+        let notes = [261.63f64, 392.0, 329.63, 440.0];
+        (0..(secs * sr as f64) as usize)
+            .map(|i| {
+                let t = i as f64 / sr as f64;
+                let k = ((t - phase) / period).floor().rem_euclid(notes.len() as f64) as usize;
+                (0.3 * (2.0 * std::f64::consts::PI * notes[k] * t).sin()) as f32
+            })
+            .collect()
+    }
+
+    fn feed(cue: &mut HarmonicCue, x: &[f32], hop: usize) {
+        let n = cue.window();
+        for end in (hop..=x.len()).step_by(hop) {
+            if cue.hop() {
+                // before a whole window has been heard: zero magnitudes, no change
+                if end >= n { cue.frame(&x[end - n..end], &[]) } else { cue.frame(&[], &[]) }
+            }
+        }
+    }
+
+    #[test]
+    fn changes_on_one_half_beat_grid_halve_the_tempo_and_name_the_phase() {
+        let (sr, hop) = (44_100, 256);
+        // pitch changes every 0.6 s (100 BPM) at 0.1 s past the grid
+        let x = chord_changes(sr, 14.0, 0.6, 0.1);
+        let mut cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
+        feed(&mut cue, &x, hop);
+        let now = x.len() as f64 / sr as f64;
+        // a beat on the change grid: halve, in phase
+        let on_grid = 0.1 + ((now - 0.5 - 0.1) / 0.6).floor() * 0.6;
+        assert_eq!(cue.judge(on_grid, Some(0.6)), Verdict { halve: true, off_phase: false });
+        // a beat half a period off: halve, off phase
+        let mut cue2 = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
+        feed(&mut cue2, &x, hop);
+        assert_eq!(cue2.judge(on_grid - 0.3, Some(0.6)), Verdict { halve: true, off_phase: true });
+        // not doubled: nothing to judge
+        assert!(!cue.judge(on_grid, None).halve);
+    }
+
+    #[test]
+    fn changes_on_both_half_beat_grids_leave_the_doubled_tempo() {
+        let (sr, hop) = (44_100, 256);
+        // pitch changes every 0.3 s: both half-beat grids of 0.6 s change alike
+        let x = chord_changes(sr, 14.0, 0.3, 0.1);
+        let mut cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
+        feed(&mut cue, &x, hop);
+        let now = x.len() as f64 / sr as f64;
+        let beat = 0.1 + ((now - 0.5 - 0.1) / 0.6).floor() * 0.6;
+        assert_eq!(cue.judge(beat, Some(0.6)), Verdict { halve: false, off_phase: false });
+    }
+
+    #[test]
+    fn silence_gives_no_harmonic_evidence() {
+        let (sr, hop) = (44_100, 256);
+        let x = vec![0.0f32; 14 * sr as usize];
+        let mut cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
+        feed(&mut cue, &x, hop);
+        assert!(!cue.judge(13.0, Some(0.6)).halve);
+    }
+}
