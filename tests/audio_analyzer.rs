@@ -5,6 +5,7 @@ mod audio_support;
 
 use audio_support::{clicks, silence, sine};
 use raybeat::audio::{analyze, demo_song, Analyzer, AnalyzerConfig, DecodedAudio};
+use raybeat::audio::harmony::HarmonyConfig;
 use raybeat::frame::{FRAME_VERSION, NUM_BANDS, WAVEFORM_POINTS};
 use raybeat::Error;
 
@@ -121,10 +122,13 @@ fn bad_settings_are_refused_naming_the_setting() {
         AnalyzerConfig { fft_size: 1000, ..Default::default() },
         AnalyzerConfig { fft_size: 1 << 20, ..Default::default() },
         AnalyzerConfig { lock_bpm: Some(5000.0), ..Default::default() },
+        AnalyzerConfig { harmony: HarmonyConfig { contrast: 0.5, ..Default::default() }, ..Default::default() },
+        AnalyzerConfig { harmony: HarmonyConfig { beats: 0, ..Default::default() }, ..Default::default() },
+        AnalyzerConfig { harmony: HarmonyConfig { release: f32::NAN, ..Default::default() }, ..Default::default() },
     ];
     for cfg in bad {
         match Analyzer::new(44_100, 2, cfg.clone()) {
-            Err(Error::BadInput { what, .. }) => assert!(["fps", "fft_size", "lock_bpm"].contains(&what.as_str())),
+            Err(Error::BadInput { what, .. }) => assert!(["fps", "fft_size", "lock_bpm", "harmony"].contains(&what.as_str())),
             Err(e) => panic!("{cfg:?}: wrong error {e:?}"),
             Ok(_) => panic!("{cfg:?} accepted"),
         }

@@ -107,14 +107,15 @@ fn rendered_midi_songs_score_against_their_midi_ground_truth() {
         mean(&amlts),
         mean(&onset_fs)
     );
-    // The onset target (>= 0.85) holds on the mean. Beat F >= 0.95 holds on 8 of the
-    // 10 songs (0.994-1.000 since the beat list ends with the music; 7 before, music007 then
-    // 0.9496 from beats ticked in its trailing silence). music006 and music008 are tracked at twice their notated
-    // tempo: their kick and snare sit on the notated off-beats (docs/analysis.md). AMLt
-    // accepts double tempo and off-beat phase: music006 then scores, music008 (kick on the
-    // sixteenths at 192 BPM) does not. The floors pin this version; a regression fails.
+    // The onset target (>= 0.85) holds on the mean. Beat F >= 0.95 holds on 9 of the
+    // 10 songs (0.976-1.000): 8 since the beat list ends with the music, and music006 since
+    // the harmonic check on the octave doubling (0.662 -> 0.976: its kick and bass sit on the
+    // notated off-beats, its chords change on the beats). music008 (0.562) is still tracked
+    // at twice its tempo in stretches (docs/analysis.md, "Harmonic change"). AMLt accepts
+    // double tempo and off-beat phase: music008 (kick on the sixteenths) fails it. The floors
+    // pin this version; a regression fails.
     assert!(mean(&onset_fs) >= 0.85, "mean onset F {}", mean(&onset_fs));
-    assert!(at_target >= 8, "beat F >= 0.95 on only {at_target} songs: {beat_fs:?}");
+    assert!(at_target >= 9, "beat F >= 0.95 on only {at_target} songs: {beat_fs:?}");
     // Downbeats: counting bars from the first tracked beat (the previous version) scored a
     // mean downbeat F of 0.10 here; the harmonic-change estimate reaches 0.45 (4 songs
     // above 0.79, docs/analysis.md). Pinned below that.

@@ -24,7 +24,9 @@ pub struct HarmonyConfig {
     /// Off: the tempo estimator's doubling stands as it is.
     pub enabled: bool,
     /// A doubled tempo is halved when the mean change on one half-beat grid of the undoubled
-    /// tempo is at least `contrast` times that on the other ...
+    /// tempo is at least `contrast` times that on the other (a click track at 200 BPM reaches
+    /// 1.23: a click's noise burst changes the chroma too, a little differently on the two
+    /// grids, which sit differently on the chroma hops) ...
     pub contrast: f32,
     /// ... and stays halved until the contrast falls below `release` (hysteresis).
     pub release: f32,
@@ -36,7 +38,7 @@ pub struct HarmonyConfig {
 
 impl Default for HarmonyConfig {
     fn default() -> Self {
-        HarmonyConfig { enabled: true, contrast: 1.15, release: 1.05, beats: 12, min_change: 0.02 }
+        HarmonyConfig { enabled: true, contrast: 1.3, release: 1.05, beats: 12, min_change: 0.02 }
     }
 }
 
