@@ -31,13 +31,8 @@ fn frames_have_documented_lengths_versions_and_times() {
 
 #[test]
 fn live_pushes_of_any_size_equal_offline_frames_bit_for_bit() {
-    let song = &demo_song().audio;
     // First 20 s of the demo (tempo tracking and beats included).
-    let part = DecodedAudio {
-        sample_rate: song.sample_rate,
-        channels: song.channels,
-        interleaved: song.interleaved[..20 * 44_100 * 2].to_vec(),
-    };
+    let part = demo_song().audio.first_seconds(20.0);
     let cfg = AnalyzerConfig::default();
     let off = offline(&part, &cfg);
     assert!(off.beats.len() > 20 && off.onsets.len() > 40, "the comparison must include beats and onsets");

@@ -1,18 +1,13 @@
 //! The frame pipeline (Analyzer + mood tracker): live pushes of any size give the frames,
 //! mood included, that the offline song analysis gives.
 
-use raybeat::audio::{demo_song, AnalyzerConfig, DecodedAudio};
+use raybeat::audio::{demo_song, AnalyzerConfig};
 use raybeat::pipeline::{analyze_song, LivePipeline};
 
 #[test]
 fn live_pipeline_frames_with_mood_equal_the_offline_song_analysis() {
-    let song = &demo_song().audio;
     // First 24 s of the demo: several mood evaluations (every 2 s after 4 s) with a tempo.
-    let part = DecodedAudio {
-        sample_rate: song.sample_rate,
-        channels: song.channels,
-        interleaved: song.interleaved[..24 * 44_100 * 2].to_vec(),
-    };
+    let part = demo_song().audio.first_seconds(24.0);
     let cfg = AnalyzerConfig::default();
     let off = analyze_song(&part, &cfg, &mut |_| {}).expect("offline analysis");
     let mut live = LivePipeline::new(part.sample_rate, part.channels, cfg).expect("pipeline");

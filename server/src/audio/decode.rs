@@ -48,6 +48,16 @@ impl DecodedAudio {
         }
     }
 
+    /// The first `seconds` of the audio (all of it when shorter), whole sample frames.
+    pub fn first_seconds(&self, seconds: f64) -> DecodedAudio {
+        let frames = ((seconds.max(0.0) * self.sample_rate as f64) as usize).min(self.frames());
+        DecodedAudio {
+            sample_rate: self.sample_rate,
+            channels: self.channels,
+            interleaved: self.interleaved[..frames * self.channels as usize].to_vec(),
+        }
+    }
+
     /// The mean of all channels, one sample per frame.
     pub fn mono(&self) -> Vec<f32> {
         let c = self.channels.max(1) as usize;

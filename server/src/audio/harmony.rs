@@ -227,30 +227,33 @@ mod tests {
             .collect()
     }
 
-    fn feed(cue: &mut HarmonicCue, x: &[f32], hop: usize) {
+    const SR: u32 = 44_100;
+    const HOP: usize = 256;
+
+    /// A cue with default settings (undoubled periods up to 1 s) that has heard `x`, hop by hop.
+    fn cue_after(x: &[f32]) -> HarmonicCue {
+        let mut cue = HarmonicCue::new(SR, HOP, 1.0, HarmonyConfig::default());
         let n = cue.window();
-        for end in (hop..=x.len()).step_by(hop) {
+        for end in (HOP..=x.len()).step_by(HOP) {
             if cue.hop() {
                 // before a whole window has been heard: zero magnitudes, no change
                 if end >= n { cue.frame(&x[end - n..end], &[]) } else { cue.frame(&[], &[]) }
             }
         }
+        cue
     }
 
     #[test]
     fn changes_on_one_half_beat_grid_halve_the_tempo_and_name_the_phase() {
-        let (sr, hop) = (44_100, 256);
         // pitch changes every 0.6 s (100 BPM) at 0.1 s past the grid
-        let x = chord_changes(sr, 14.0, 0.6, 0.1);
-        let mut cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
-        feed(&mut cue, &x, hop);
-        let now = x.len() as f64 / sr as f64;
+        let x = chord_changes(SR, 14.0, 0.6, 0.1);
+        let mut cue = cue_after(&x);
+        let now = x.len() as f64 / SR as f64;
         // a beat on the change grid: halve, in phase
         let on_grid = 0.1 + ((now - 0.5 - 0.1) / 0.6).floor() * 0.6;
         assert_eq!(cue.judge(on_grid, Some(0.6)), Verdict { halve: true, off_phase: false });
         // a beat half a period off: halve, off phase
-        let mut cue2 = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
-        feed(&mut cue2, &x, hop);
+        let mut cue2 = cue_after(&x);
         assert_eq!(cue2.judge(on_grid - 0.3, Some(0.6)), Verdict { halve: true, off_phase: true });
         // not doubled: nothing to judge
         assert!(!cue.judge(on_grid, None).halve);
@@ -258,22 +261,18 @@ mod tests {
 
     #[test]
     fn changes_on_both_half_beat_grids_leave_the_doubled_tempo() {
-        let (sr, hop) = (44_100, 256);
         // pitch changes every 0.3 s: both half-beat grids of 0.6 s change alike
-        let x = chord_changes(sr, 14.0, 0.3, 0.1);
-        let mut cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
-        feed(&mut cue, &x, hop);
-        let now = x.len() as f64 / sr as f64;
+        let x = chord_changes(SR, 14.0, 0.3, 0.1);
+        let mut cue = cue_after(&x);
+        let now = x.len() as f64 / SR as f64;
         let beat = 0.1 + ((now - 0.5 - 0.1) / 0.6).floor() * 0.6;
         assert_eq!(cue.judge(beat, Some(0.6)), Verdict { halve: false, off_phase: false });
     }
 
     #[test]
     fn silence_gives_no_harmonic_evidence() {
-        let (sr, hop) = (44_100, 256);
-        let x = vec![0.0f32; 14 * sr as usize];
-        let mut cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
-        feed(&mut cue, &x, hop);
+        let x = vec![0.0f32; 14 * SR as usize];
+        let mut cue = cue_after(&x);
         assert!(!cue.judge(13.0, Some(0.6)).halve);
     }
 }
