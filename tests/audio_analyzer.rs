@@ -120,6 +120,7 @@ fn bad_settings_are_refused_naming_the_setting() {
         AnalyzerConfig { harmony: HarmonyConfig { contrast: 0.5, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { harmony: HarmonyConfig { beats: 0, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { harmony: HarmonyConfig { release: f32::NAN, ..Default::default() }, ..Default::default() },
+        AnalyzerConfig { harmony: HarmonyConfig { min_wins: 1.5, ..Default::default() }, ..Default::default() },
     ];
     for cfg in bad {
         match Analyzer::new(44_100, 2, cfg.clone()) {

@@ -107,8 +107,8 @@ impl AnalyzerConfig {
             return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300 and memory_s > 0"));
         }
         let h = &self.harmony;
-        if !(h.contrast.is_finite() && h.contrast >= 1.0 && h.release.is_finite() && h.release >= 1.0 && (2..=64).contains(&h.beats) && h.min_change.is_finite()) {
-            return Err(Error::bad_input("harmony", "needs contrast >= 1, release >= 1, 2 <= beats <= 64, finite min_change"));
+        if !(h.contrast.is_finite() && h.contrast >= 1.0 && h.release.is_finite() && h.release >= 1.0 && (2..=64).contains(&h.beats) && h.min_change.is_finite() && (0.0..=1.0).contains(&h.min_wins)) {
+            return Err(Error::bad_input("harmony", "needs contrast >= 1, release >= 1, 2 <= beats <= 64, finite min_change, 0 <= min_wins <= 1"));
         }
         for l in &self.lfos {
             if !(l.period_bars.is_finite() && l.period_bars > 0.0 && l.min.is_finite() && l.max.is_finite()) {

@@ -9,12 +9,16 @@
 //! on the other, the beat is at `T0`, on that grid. A song whose tempo is not doubled is never
 //! touched, nor is one without a clear harmonic contrast (click tracks, drum loops).
 //!
-//! The signal: a 12-bin chroma of a Hann FFT of about 93 ms (4096 samples at 44.1 kHz) every
-//! two onset hops, from the bins in 60-2000 Hz (pitched instruments; each bin to its nearest
-//! pitch class), unit-normalised; change = 1 - cosine(chroma now, chroma 80 ms before). A grid
+//! The signal: a 12-bin chroma of a Hann FFT of about 93 ms every two onset hops, from the
+//! bins in 60-2000 Hz (pitched instruments; each bin to its nearest pitch class),
+//! unit-normalised; change = 1 - cosine(chroma now, chroma 80 ms before). The FFT runs on the
+//! signal decimated to about 5.5 kHz ([`super::decimate`]): at 44.1 kHz 512 points at an
+//! eighth of the rate, the same 10.8 Hz bins as 4096 points at the full rate, for an eighth
+//! of the work (the 4096-point transform was a quarter of the whole analysis). A grid
 //! position's change is the largest change in the 150 ms after it (the window ends after the
 //! note). All of it is causal: the analyzer feeds it hop by hop and asks only about the past.
 
+use super::decimate::{factor_for, Decimator};
 use super::spectrum::Spectrum;
 use serde::{Deserialize, Serialize};
 
@@ -34,11 +38,15 @@ pub struct HarmonyConfig {
     pub beats: usize,
     /// Below this mean change on both grids there is no harmonic evidence (silence, drums).
     pub min_change: f32,
+    /// To start halving, the grid with more change must also have the larger change at this
+    /// fraction of the beats compared (a sign test: 9 of 12 happens by chance with
+    /// probability 0.07 where neither grid is favoured).
+    pub min_wins: f32,
 }
 
 impl Default for HarmonyConfig {
     fn default() -> Self {
-        HarmonyConfig { enabled: true, contrast: 1.3, release: 1.05, beats: 12, min_change: 0.02 }
+        HarmonyConfig { enabled: true, contrast: 1.3, release: 1.05, beats: 12, min_change: 0.02, min_wins: 0.75 }
     }
 }
 
@@ -49,6 +57,12 @@ const AFTER_S: f64 = 0.15;
 /// Pitched range of the chroma.
 const LO_HZ: f32 = 60.0;
 const HI_HZ: f32 = 2000.0;
+/// The decimated rate keeps at least this much (2.5 x [`HI_HZ`]: room for the low-pass's
+/// transition band between 2000 Hz and the first frequency that folds onto it).
+const MIN_RATE_HZ: f64 = 5000.0;
+/// Stopband of the decimation filter (chroma is a coarse feature: aliases 60 dB down do not
+/// move it).
+const STOP_DB: f64 = 60.0;
 
 /// What the harmonic cue says about the beat at the undoubled tempo.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,6 +77,18 @@ pub struct Verdict {
 pub struct HarmonicCue {
     cfg: HarmonyConfig,
     sample_rate: f64,
+    decimator: Decimator,
+    /// Decimated samples so far.
+    decimated: u64,
+    /// The newest `spectrum.size()` decimated samples (ring).
+    low: Vec<f32>,
+    /// Scratch: the input samples a chroma frame reads, in one piece, and its new decimated
+    /// samples.
+    input: Vec<f32>,
+    fresh: Vec<f32>,
+    /// The filter's delay in seconds: a chroma frame describes the audio this much before
+    /// its end.
+    delay_s: f64,
     spectrum: Spectrum,
     /// (bin, pitch class) of every bin in the pitched range.
     bins: Vec<(usize, u8)>,
@@ -87,7 +113,10 @@ impl HarmonicCue {
         let every = ((0.0116 * sr / hop as f64).round() as u32).max(1);
         let frame_samples = (every as usize * hop) as f64;
         let bin_hz = sr / n as f64;
-        let bins = (1..n / 2)
+        let factor = factor_for(sr, MIN_RATE_HZ, n / 256);
+        let decimator = Decimator::new(sr, factor, HI_HZ as f64, STOP_DB);
+        let n_low = n / factor;
+        let bins = (1..n_low / 2)
             .filter_map(|k| {
                 let hz = k as f64 * bin_hz;
                 ((LO_HZ as f64..=HI_HZ as f64).contains(&hz))
@@ -99,7 +128,13 @@ impl HarmonicCue {
         HarmonicCue {
             cfg,
             sample_rate: sr,
-            spectrum: Spectrum::new(n),
+            decimated: 0,
+            low: vec![0.0; n_low],
+            input: Vec::with_capacity(frame_samples as usize),
+            fresh: Vec::with_capacity(frame_samples as usize / factor + 1),
+            delay_s: decimator.delay() as f64 / sr,
+            decimator,
+            spectrum: Spectrum::new(n_low),
             bins,
             every,
             frame_samples,
@@ -112,9 +147,10 @@ impl HarmonicCue {
         }
     }
 
-    /// Samples of audio each chroma frame reads (the analyzer's ring must hold this many).
+    /// Samples of audio each chroma frame reads (the analyzer's ring must hold this many):
+    /// the new samples since the last frame (the decimation filters keep their own history).
     pub fn window(&self) -> usize {
-        self.spectrum.size()
+        self.frame_samples as usize
     }
 
     pub fn config(&self) -> &HarmonyConfig {
@@ -130,8 +166,27 @@ impl HarmonicCue {
 
     /// One chroma frame from the newest samples (`older` then `newer`, as the analyzer's ring
     /// holds them), ending at stream time `frames * frame_samples`.
+    /// Slices that do not add up to [`Self::window`] are taken as silence (the stream's
+    /// start, before a whole window has been heard).
     pub fn frame(&mut self, older: &[f32], newer: &[f32]) {
-        let mags = self.spectrum.compute_from(older, newer);
+        let w = self.window();
+        self.input.clear();
+        if older.len() + newer.len() == w {
+            self.input.extend_from_slice(older);
+            self.input.extend_from_slice(newer);
+        } else {
+            self.input.resize(w, 0.0);
+        }
+        self.fresh.clear();
+        self.decimator.push(&self.input, &mut self.fresh);
+        let slots = self.low.len();
+        for &y in &self.fresh {
+            self.low[(self.decimated as usize) % slots] = y;
+            self.decimated += 1;
+        }
+        let split = (self.decimated as usize) % slots;
+        let (newer_low, older_low) = self.low.split_at(split);
+        let mags = self.spectrum.compute_from(older_low, newer_low);
         let mut c = [0.0f32; 12];
         for &(k, pc) in &self.bins {
             c[pc as usize] += mags[k];
@@ -167,6 +222,8 @@ impl HarmonicCue {
     /// in the stored history yet (or any more).
     fn at(&self, t: f64) -> Option<f32> {
         let per = self.frame_samples / self.sample_rate;
+        // frame j ends at end_time(j) in the stream, but describes the audio delay_s earlier
+        let t = t + self.delay_s;
         let j0 = ((t / per).ceil() - 1.0).max(0.0) as u64;
         let j1 = ((t + AFTER_S) / per).floor() as i64 - 1;
         let oldest = self.frames.saturating_sub(self.change.len() as u64);
@@ -188,12 +245,15 @@ impl HarmonicCue {
             return keep;
         };
         let (mut on, mut off) = (0.0f64, 0.0f64);
+        let (mut on_wins, mut off_wins) = (0usize, 0usize);
         for k in 1..=self.cfg.beats {
             let t = last_beat - k as f64 * p;
             match (self.at(t), self.at(t + 0.5 * p)) {
                 (Some(a), Some(b)) => {
                     on += a as f64;
                     off += b as f64;
+                    on_wins += usize::from(a > b);
+                    off_wins += usize::from(b > a);
                 }
                 _ => return Verdict { halve: self.halved, off_phase: false },
             }
@@ -206,7 +266,11 @@ impl HarmonicCue {
         }
         let contrast = on.max(off) / on.min(off).max(1e-9);
         let need = if self.halved { self.cfg.release } else { self.cfg.contrast } as f64;
-        self.halved = contrast >= need;
+        // the grid with the larger mean must also win most beat-by-beat comparisons: a few
+        // large changes (a click's noise, one fill) can lift a mean, not a majority
+        let wins = if on >= off { on_wins } else { off_wins } as f64 / n;
+        let consistent = self.halved || wins >= self.cfg.min_wins as f64;
+        self.halved = contrast >= need && consistent;
         Verdict { halve: self.halved, off_phase: self.halved && off > on }
     }
 }
@@ -267,6 +331,31 @@ mod tests {
         let now = x.len() as f64 / SR as f64;
         let beat = 0.1 + ((now - 0.5 - 0.1) / 0.6).floor() * 0.6;
         assert_eq!(cue.judge(beat, Some(0.6)), Verdict { halve: false, off_phase: false });
+    }
+
+    #[test]
+    fn a_mean_lifted_by_a_few_beats_without_a_majority_leaves_the_doubled_tempo() {
+        let p = 0.6;
+        let judge_with = |min_wins: f32| {
+            let mut cue = HarmonicCue::new(SR, HOP, 1.0, HarmonyConfig { min_wins, ..HarmonyConfig::default() });
+            // 30 s of history with the same change everywhere...
+            cue.frames = (30.0 * SR as f64 / cue.frame_samples) as u64;
+            cue.change.iter_mut().for_each(|c| *c = 0.1);
+            // ... but three beats of the on-beat grid (k = 1..=3 back from 20 s) change a lot
+            let last = 20.0;
+            let per = cue.frame_samples / cue.sample_rate;
+            let m = cue.change.len() - 1;
+            for k in 1..=3 {
+                let t = last - k as f64 * p + cue.delay_s;
+                let (j0, j1) = ((t / per).ceil() as u64 - 1, ((t + AFTER_S) / per).floor() as u64 - 1);
+                (j0..=j1).for_each(|j| cue.change[(j as usize) & m] = 0.5);
+            }
+            cue.judge(last, Some(p))
+        };
+        // mean on the on-beat grid (3 x 0.5 + 9 x 0.1) / 12 = 0.2, twice the off-beat mean
+        assert!(judge_with(0.0).halve, "the mean contrast alone halves");
+        // it wins 3 of 12 comparisons (the rest tie): not a majority
+        assert!(!judge_with(HarmonyConfig::default().min_wins).halve);
     }
 
     #[test]

@@ -4,6 +4,7 @@
 //! `midi_truth` reads ground truth from MIDI files.
 
 pub mod analyzer;
+pub mod decimate;
 pub mod beat;
 pub mod decode;
 pub mod demo;
