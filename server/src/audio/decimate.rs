@@ -152,7 +152,7 @@ impl Stage {
     fn gain(&self, f: f64) -> f64 {
         let len = 2 * self.even.len() - 1;
         let tap = |j: usize| {
-            if j % 2 == 0 {
+            if j.is_multiple_of(2) {
                 self.even[j / 2] as f64
             } else if j == (len - 1) / 2 {
                 self.centre as f64
