@@ -81,7 +81,7 @@ pub struct TempoEstimator {
     /// so that `hist[head..head + lags]` is o[n], o[n-1], ... as one contiguous slice.
     hist: Vec<f32>,
     head: usize,
-    acf: Vec<f64>,
+    acf: Vec<f32>,
     smooth: Vec<f64>,
     beta: f64,
     mean: f64,
@@ -175,9 +175,9 @@ impl TempoEstimator {
         self.hist[self.head + lags] = o as f32;
         // acf[L] = beta acf[L] + o[n] o[n-L]; hist[head + L] is o[n-L]: one forward pass that
         // the compiler vectorises.
-        let beta = self.beta;
+        let (beta, o32) = (self.beta as f32, o as f32);
         for (a, &h) in self.acf.iter_mut().zip(&self.hist[self.head..self.head + lags]) {
-            *a = beta * *a + o * h as f64;
+            *a = beta * *a + o32 * h;
         }
         self.n += 1;
         self.since_update += 1;
@@ -239,13 +239,14 @@ impl TempoEstimator {
         // Light smoothing across lags so the comb sees pulse trains that fall between hops
         // (reflected at lag 0, clamped at the last lag; the interior without the index care).
         let n = self.acf.len();
-        let a = |i: isize| self.acf[i.unsigned_abs().min(n - 1)];
+        let a = |i: isize| self.acf[i.unsigned_abs().min(n - 1)] as f64;
         let edge = |i: usize| {
             let k = i as isize;
             (a(k - 2) + 2.0 * a(k - 1) + 3.0 * a(k) + 2.0 * a(k + 1) + a(k + 2)) / 9.0
         };
         if n >= 5 {
             for (s, w) in self.smooth[2..n - 2].iter_mut().zip(self.acf.windows(5)) {
+                let w: [f64; 5] = std::array::from_fn(|k| w[k] as f64);
                 *s = (w[0] + 2.0 * w[1] + 3.0 * w[2] + 2.0 * w[3] + w[4]) / 9.0;
             }
             for i in [0, 1, n - 2, n - 1] {
