@@ -103,8 +103,8 @@ impl AnalyzerConfig {
             return Err(Error::bad_input("onset.log_gain", format!("{g} is outside (0, 1e9]")));
         }
         let t = &self.tempo;
-        if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0) {
-            return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300 and memory_s > 0"));
+        if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0 && (0.0..=10.0).contains(&t.switch_margin) && (0.0..=1.0).contains(&t.double_hold)) {
+            return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300, memory_s > 0, 0 <= switch_margin <= 10, 0 <= double_hold <= 1"));
         }
         let h = &self.harmony;
         if !(h.contrast.is_finite() && h.contrast >= 1.0 && h.release.is_finite() && h.release >= 1.0 && (2..=64).contains(&h.beats) && h.min_change.is_finite() && (0.0..=1.0).contains(&h.min_wins)) {

@@ -36,6 +36,13 @@ pub struct TempoConfig {
     pub warmup_s: f32,
     /// Below this confidence the previous good tempo is kept.
     pub min_confidence: f32,
+    /// A tempo more than 4% from the last estimate (and not an octave of it) replaces it only when it scores this much
+    /// higher (a fraction) than the best tempo near the last estimate: near-equal candidates
+    /// (a song's 4:3 or 2:1 pulses) do not trade places every update.
+    pub switch_margin: f32,
+    /// Once doubled, the tempo stays doubled while the half-beat ratio is at least
+    /// `double_ratio - double_hold` (hysteresis).
+    pub double_hold: f32,
 }
 
 impl Default for TempoConfig {
@@ -50,6 +57,8 @@ impl Default for TempoConfig {
             update_s: 0.05,
             warmup_s: 2.0,
             min_confidence: 0.1,
+            switch_margin: 0.1,
+            double_hold: 0.1,
         }
     }
 }
@@ -99,6 +108,8 @@ pub struct TempoEstimator {
     pub confidence: f32,
     /// With [`Self::bpm`]: the tempo before the octave check doubled it (None: not doubled).
     pub undoubled_bpm: Option<f32>,
+    /// The last estimate before the octave check.
+    held: Option<f64>,
 }
 
 impl TempoEstimator {
@@ -123,6 +134,7 @@ impl TempoEstimator {
             bpm: None,
             confidence: 0.0,
             undoubled_bpm: None,
+            held: None,
             cfg,
         };
         let (lo, hi) = t.search_range();
@@ -291,12 +303,35 @@ impl TempoEstimator {
                 fine_s = s;
             }
         }
+        if let Some(h) = self.held.filter(|_| self.cfg.switch_margin > 0.0) {
+            // octaves (2:1, 1:2) are left to the octave check below and the harmonic cue
+            let r = (fine / h).ln().abs();
+            let tol = 1.04f64.ln();
+            if r > tol && (r - std::f64::consts::LN_2).abs() > tol {
+                // the best tempo within 0.25 BPM of the last estimate
+                let (mut near, mut near_s) = (h, f64::MIN);
+                for k in -5..=5 {
+                    let b = (h + 0.05 * k as f64).clamp(lo, hi);
+                    let s = Self::score_of(&self.smooth, &self.candidate(b));
+                    if s > near_s {
+                        (near, near_s) = (b, s);
+                    }
+                }
+                if fine_s < (1.0 + self.cfg.switch_margin as f64) * near_s {
+                    fine = near;
+                }
+            }
+        }
         let mut bpm = fine;
+        // doubled before: the tempo reported last is twice this one (doubled by the check, or
+        // found there directly)
+        let was_doubled = self.bpm.is_some_and(|b| (b as f64 / (2.0 * fine)).ln().abs() <= 1.04f64.ln());
         if 2.0 * bpm <= hi {
             let lag = self.lag_of(bpm);
             let on = self.peak_comb(lag, 0.0);
             let off = self.peak_comb(lag, -0.5);
-            if on > 0.0 && off / on >= self.cfg.double_ratio as f64 {
+            let need = self.cfg.double_ratio - if was_doubled { self.cfg.double_hold } else { 0.0 };
+            if on > 0.0 && off / on >= need as f64 {
                 bpm *= 2.0;
             }
         }
@@ -305,6 +340,7 @@ impl TempoEstimator {
         if conf >= self.cfg.min_confidence {
             self.bpm = Some(bpm as f32);
             self.undoubled_bpm = (bpm != fine).then_some(fine as f32);
+            self.held = Some(fine);
         }
     }
 }
@@ -334,5 +370,71 @@ mod tests {
             }
             assert!(checked > 300, "only {checked} candidates");
         }
+    }
+
+    /// Pulses (one OSS hop wide) at `bpm_a` with amplitude 1 and, from `mix_from_s`, pulses at
+    /// `bpm_b` with amplitude `amp_b` too; returns the estimator after `secs`.
+    fn pulses(cfg: TempoConfig, bpm_a: f64, bpm_b: f64, amp_b: f32, mix_from_s: f64, secs: f64) -> TempoEstimator {
+        let rate = 172.265625;
+        let mut t = TempoEstimator::new(rate, cfg);
+        let hit = |n: usize, bpm: f64| {
+            let p = 60.0 * rate / bpm;
+            let k = (n as f64 / p).round();
+            (n as f64 - k * p).abs() < 0.5
+        };
+        for n in 0..(secs * rate) as usize {
+            let mut x = if hit(n, bpm_a) { 1.0 } else { 0.0 };
+            if n as f64 >= mix_from_s * rate && hit(n, bpm_b) {
+                x += amp_b;
+            }
+            t.push(x);
+        }
+        t
+    }
+
+    /// The tempo before the octave check.
+    fn undoubled(t: &TempoEstimator) -> f64 {
+        t.undoubled_bpm.or(t.bpm).unwrap() as f64
+    }
+
+    #[test]
+    fn a_near_equal_rival_tempo_does_not_take_over_but_a_clear_one_does() {
+        let no_margin = TempoConfig { switch_margin: 0.0, ..TempoConfig::default() };
+        // 96 BPM alone, then a slightly weaker 128 BPM train joins (the 4:3 rival of
+        // music008); with the prior (centred on 120) the two score within a few per cent
+        let t = pulses(no_margin, 96.0, 128.0, 0.8, 10.0, 30.0);
+        assert!((undoubled(&t) - 128.0).abs() < 1.5, "without the margin: {} BPM (the case must favour 128 a little)", undoubled(&t));
+        let t = pulses(TempoConfig::default(), 96.0, 128.0, 0.8, 10.0, 30.0);
+        assert!((undoubled(&t) - 96.0).abs() < 1.0, "with the margin: {} BPM", undoubled(&t));
+        // a rival twice as strong wins anyway
+        let t = pulses(TempoConfig::default(), 96.0, 128.0, 2.0, 10.0, 30.0);
+        assert!((undoubled(&t) - 128.0).abs() < 1.5, "a clear rival: {} BPM", undoubled(&t));
+    }
+
+    #[test]
+    fn once_doubled_a_slightly_weaker_off_beat_keeps_the_doubling() {
+        // 100 BPM beats, off-beat eighths as strong for 10 s (doubled to 200), then at
+        // `later` of the beats' strength; an OSS rate with a whole number of hops per beat
+        // (104) keeps the half-beat ratio steady
+        let run = |cfg: TempoConfig, later: f32| {
+            let rate = 100.0 / 60.0 * 104.0;
+            let mut t = TempoEstimator::new(rate, cfg);
+            for n in 0..(30.0 * rate) as usize {
+                let a = if (n as f64) < 10.0 * rate { 1.0 } else { later };
+                t.push(match n % 104 {
+                    0 => 1.0,
+                    52 => a,
+                    _ => 0.0,
+                });
+            }
+            t.bpm.unwrap()
+        };
+        let no_hold = TempoConfig { double_hold: 0.0, ..TempoConfig::default() };
+        // a = 0.53: the ratio settles at 0.84 (measured), between double_ratio - double_hold
+        // (0.75) and double_ratio (0.85)
+        assert!((run(no_hold, 0.53) - 100.0).abs() < 1.0, "without the hold: {}", run(no_hold, 0.53));
+        assert!((run(TempoConfig::default(), 0.53) - 200.0).abs() < 2.0, "with the hold: {}", run(TempoConfig::default(), 0.53));
+        // a clearly weaker off-beat (ratio about 0.5) undoubles either way
+        assert!((run(TempoConfig::default(), 0.25) - 100.0).abs() < 1.0, "a weak off-beat: {}", run(TempoConfig::default(), 0.25));
     }
 }
