@@ -107,14 +107,15 @@ impl Stage {
     /// With `H = len - 1` samples of history, output `m`'s inputs are `buf[2m + 1 ..= 2m + len]`
     /// (its newest sample, `buf[H + 1 + 2m]`, is the second of pair `m`). The taps at even
     /// positions `2i` read `buf[2m + 1 + 2i] = odd[m + i]`, a contiguous run in `m`, so
-    /// eight outputs accumulate side by side; the centre tap (odd position `2c + 1`) reads
+    /// sixteen outputs accumulate side by side (eight: 86 M instructions on music000, sixteen:
+    /// 67 M, the same bits); the centre tap (odd position `2c + 1`) reads
     /// `buf[2m + 2c + 2]`.
     fn push(&mut self, x: &[f32], out: &mut Vec<f32>) {
         debug_assert!(x.len().is_multiple_of(2));
         self.buf.truncate(self.history);
         self.buf.extend_from_slice(x);
         let count = x.len() / 2;
-        const B: usize = 8;
+        const B: usize = 16;
         let taps = self.even.len();
         let c = (taps - 1) / 2; // the centre tap is at position 2c + 1
         // padded with zeros so that every block reads whole runs and writes whole blocks

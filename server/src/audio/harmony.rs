@@ -14,7 +14,7 @@
 //! unit-normalised; change = 1 - cosine(chroma now, chroma 80 ms before). The FFT runs on the
 //! signal decimated to about 5.5 kHz ([`super::decimate`]): at 44.1 kHz 512 points at an
 //! eighth of the rate, the same 10.8 Hz bins as 4096 points at the full rate, for an eighth
-//! of the work (the 4096-point transform was a quarter of the whole analysis). A grid
+//! of the work (the 4096-point transform and its chroma were a third of the analysis). A grid
 //! position's change is the largest change in the 150 ms after it (the window ends after the
 //! note). All of it is causal: the analyzer feeds it hop by hop and asks only about the past.
 
