@@ -13,6 +13,11 @@
 //!   strong as at the whole-beat lags, the faster level has no weaker off-beats, so it is the
 //!   beat: the tempo is doubled. Real grooves accent the beat over the off-beat, which keeps
 //!   their ratio well below the threshold.
+//! * Hysteresis: a 3 s memory lets near-equal candidates (music008's 96 and its 4:3 rival
+//!   128 BPM) trade places every few updates, and each change restarts the beat grid. So a
+//!   tempo more than 4% from the last one (not an octave of it) must score `switch_margin`
+//!   higher to replace it, and a doubling is kept while the half-beat ratio stays within
+//!   `double_hold` of the threshold.
 //! * Confidence: the comb score at the chosen lag relative to the zero-lag value (a
 //!   normalised autocorrelation, 0..1).
 
@@ -36,9 +41,9 @@ pub struct TempoConfig {
     pub warmup_s: f32,
     /// Below this confidence the previous good tempo is kept.
     pub min_confidence: f32,
-    /// A tempo more than 4% from the last estimate (and not an octave of it) replaces it only when it scores this much
-    /// higher (a fraction) than the best tempo near the last estimate: near-equal candidates
-    /// (a song's 4:3 or 2:1 pulses) do not trade places every update.
+    /// A tempo more than 4% from the last estimate (and not an octave of it) replaces it only
+    /// when it scores this much higher (a fraction) than the best tempo near the last
+    /// estimate: near-equal candidates (a song's 4:3 pulses) do not trade places every update.
     pub switch_margin: f32,
     /// Once doubled, the tempo stays doubled while the half-beat ratio is at least
     /// `double_ratio - double_hold` (hysteresis).
