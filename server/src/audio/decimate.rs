@@ -112,7 +112,7 @@ impl Stage {
     /// `buf[2m + 2c + 2]`.
     fn push(&mut self, x: &[f32], out: &mut Vec<f32>) {
         debug_assert!(x.len().is_multiple_of(2));
-        self.buf.truncate(self.history);
+        // `buf` holds exactly the history here (cut back at the end of the last push)
         self.buf.extend_from_slice(x);
         let count = x.len() / 2;
         const B: usize = 16;

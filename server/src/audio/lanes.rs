@@ -41,25 +41,6 @@ pub fn sum_squares(xs: &[f32]) -> f32 {
     lane_sum(xs, |x| x * x)
 }
 
-/// Sum of `a[i] * b[i]` over the shorter of the two, in the same lane order as [`sum`].
-pub fn dot(a: &[f32], b: &[f32]) -> f32 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f32; LANES];
-    let (ca, cb) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
-    let (ta, tb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for j in 0..LANES {
-            acc[j] += x[j] * y[j];
-        }
-    }
-    let mut s = reduce(acc);
-    for (x, y) in ta.iter().zip(tb) {
-        s += x * y;
-    }
-    s
-}
-
 /// `xs.iter().fold(0.0, |m, x| m.max(x))` for values that are not NaN: the largest value,
 /// or 0 when all are below 0 (or `xs` is empty).
 pub fn max_from_zero(xs: &[f32]) -> f32 {
@@ -96,7 +77,6 @@ mod tests {
             assert!((sum(&xs) as f64 - exact).abs() <= tol(exact), "len {len}");
             assert!((sum_squares(&xs) as f64 - exact_sq).abs() <= tol(exact_sq), "len {len}");
             assert_eq!(max_from_zero(&xs), xs.iter().fold(0.0f32, |m, x| m.max(*x)), "len {len}");
-            assert!((dot(&xs, &xs) as f64 - exact_sq).abs() <= tol(exact_sq), "len {len}");
         }
         assert_eq!(max_from_zero(&[-3.0, -1.0]), 0.0);
     }

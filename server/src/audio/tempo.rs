@@ -308,11 +308,12 @@ impl TempoEstimator {
                 fine_s = s;
             }
         }
+        // tempi within 4% of each other count as the same for the hysteresis
+        let same = 1.04f64.ln();
         if let Some(h) = self.held.filter(|_| self.cfg.switch_margin > 0.0) {
             // octaves (2:1, 1:2) are left to the octave check below and the harmonic cue
             let r = (fine / h).ln().abs();
-            let tol = 1.04f64.ln();
-            if r > tol && (r - std::f64::consts::LN_2).abs() > tol {
+            if r > same && (r - std::f64::consts::LN_2).abs() > same {
                 // the best tempo within 0.25 BPM of the last estimate
                 let (mut near, mut near_s) = (h, f64::MIN);
                 for k in -5..=5 {
@@ -330,7 +331,7 @@ impl TempoEstimator {
         let mut bpm = fine;
         // doubled before: the tempo reported last is twice this one (doubled by the check, or
         // found there directly)
-        let was_doubled = self.bpm.is_some_and(|b| (b as f64 / (2.0 * fine)).ln().abs() <= 1.04f64.ln());
+        let was_doubled = self.bpm.is_some_and(|b| (b as f64 / (2.0 * fine)).ln().abs() <= same);
         if 2.0 * bpm <= hi {
             let lag = self.lag_of(bpm);
             let on = self.peak_comb(lag, 0.0);
