@@ -72,9 +72,15 @@ impl Default for TempoConfig {
 const HARMONICS: usize = 4;
 
 /// One tap of the comb: the acf at a fractional lag, as the two neighbouring lags and their
-/// interpolation weights (`None` beyond the stored range, where the acf reads as 0).
+/// interpolation weights. Beyond the stored range, where the acf reads as 0, the tap points at
+/// the two zeros that pad `smooth` with weights 0: it adds +0.0, as the direct formula does,
+/// with no branch in the scoring loop.
 #[derive(Clone, Copy)]
-struct Tap(Option<(usize, f64, f64)>);
+struct Tap {
+    i: usize,
+    wa: f64,
+    wb: f64,
+}
 
 /// A candidate tempo of the search grid with everything about it that does not change from
 /// one estimate to the next: its prior and where its comb reads the acf. The search visits
@@ -96,6 +102,7 @@ pub struct TempoEstimator {
     hist: Vec<f32>,
     head: usize,
     acf: Vec<f32>,
+    /// The smoothed acf (`acf.len()` values), then two zeros for the out-of-range taps.
     smooth: Vec<f64>,
     beta: f64,
     mean: f64,
@@ -126,7 +133,7 @@ impl TempoEstimator {
             hist: vec![0.0; 2 * lags],
             head: 0,
             acf: vec![0.0; max_lag + 1],
-            smooth: vec![0.0; max_lag + 1],
+            smooth: vec![0.0; max_lag + 1 + 2],
             beta: (-1.0 / (cfg.memory_s as f64 * rate)).exp(),
             mean: 0.0,
             mean_k: 1.0 - (-1.0 / (2.0 * rate)).exp(),
@@ -161,7 +168,8 @@ impl TempoEstimator {
         let i = lag.floor();
         let f = lag - i;
         let i = i as usize;
-        Tap((i + 1 < self.smooth.len()).then_some((i, 1.0 - f, f)))
+        let n = self.acf.len();
+        if i + 1 < n { Tap { i, wa: 1.0 - f, wb: f } } else { Tap { i: n, wa: 0.0, wb: 0.0 } }
     }
 
     fn candidate(&self, bpm: f64) -> Candidate {
@@ -174,10 +182,8 @@ impl TempoEstimator {
     fn score_of(smooth: &[f64], c: &Candidate) -> f64 {
         let mut s = 0.0;
         for t in &c.taps {
-            s += match t.0 {
-                Some((i, wa, wb)) => smooth[i] * wa + smooth[i + 1] * wb,
-                None => 0.0,
-            };
+            let ab = &smooth[t.i..t.i + 2];
+            s += ab[0] * t.wa + ab[1] * t.wb;
         }
         (s / HARMONICS as f64).max(0.0) * c.prior
     }
@@ -215,7 +221,7 @@ impl TempoEstimator {
         let i = lag.floor();
         let f = lag - i;
         let i = i as usize;
-        if i + 1 >= self.smooth.len() {
+        if i + 1 >= self.acf.len() {
             return 0.0;
         }
         self.smooth[i] * (1.0 - f) + self.smooth[i + 1] * f
