@@ -214,19 +214,23 @@ impl Decimator {
     /// `x.len() / factor` outputs they complete to `out`.
     pub fn push(&mut self, x: &[f32], out: &mut Vec<f32>) {
         debug_assert!(x.len().is_multiple_of(self.factor));
-        let Some((last, first)) = self.stages.split_last_mut() else {
+        let n = self.stages.len();
+        if n == 0 {
             out.extend_from_slice(x);
             return;
-        };
-        let [a, b] = &mut self.scratch;
-        a.clear();
-        a.extend_from_slice(x);
-        for s in first {
-            b.clear();
-            s.push(a, b);
-            std::mem::swap(a, b);
         }
-        last.push(a, out);
+        // the first stage reads `x` itself (each stage copies its input into its own buffer)
+        let [a, b] = &mut self.scratch;
+        for (k, s) in self.stages.iter_mut().enumerate() {
+            let src: &[f32] = if k == 0 { x } else { a };
+            if k + 1 == n {
+                s.push(src, out);
+            } else {
+                b.clear();
+                s.push(src, b);
+                std::mem::swap(a, b);
+            }
+        }
     }
 
     /// Gain of each stage at `hz` (the input rate halves from one stage to the next).
