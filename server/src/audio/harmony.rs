@@ -17,6 +17,14 @@
 //! of the work (the 4096-point transform and its chroma were a third of the analysis). A grid
 //! position's change is the largest change in the 150 ms after it (the window ends after the
 //! note). All of it is causal: the analyzer feeds it hop by hop and asks only about the past.
+//!
+//! The chroma is computed lazily. Every chroma frame's decimated samples are kept (the
+//! decimation filters must hear every sample, in order), but its FFT, chroma and change are
+//! computed only when [`HarmonicCue::judge`] asks about a doubled tempo, for the frames it
+//! reads. Each is a function of the stored samples alone, so a frame computed late has the
+//! same bits as one computed as it arrived; a song whose tempo is never doubled (most of
+//! them) computes none, and a doubled one computes each frame once, as before (computed
+//! eagerly, the chroma was 50 M of the 639 M instructions `analyze()` took for music000).
 
 use super::decimate::{factor_for, Decimator};
 use super::spectrum::Spectrum;
@@ -80,8 +88,11 @@ pub struct HarmonicCue {
     decimator: Decimator,
     /// Decimated samples so far.
     decimated: u64,
-    /// The newest `spectrum.size()` decimated samples (ring).
+    /// Decimated samples (ring, a power of two long): the FFT windows of every chroma frame
+    /// that [`Self::change`] can still hold, plus one window (zeros before the stream start).
     low: Vec<f32>,
+    /// Per chroma frame (ring as long as `change`): the decimated samples heard at its end.
+    ends: Vec<u64>,
     /// Scratch: the input samples a chroma frame reads, in one piece, and its new decimated
     /// samples.
     input: Vec<f32>,
@@ -102,6 +113,10 @@ pub struct HarmonicCue {
     /// Change per chroma frame (ring, a power of two long), and the number of frames so far.
     change: Vec<f32>,
     frames: u64,
+    /// Frames `valid_from..computed` have their change in `change`; `chroma` holds the
+    /// chroma of the `lag + 1` frames before `computed`.
+    computed: u64,
+    valid_from: u64,
     halved: bool,
 }
 
@@ -125,11 +140,18 @@ impl HarmonicCue {
             .collect();
         let lag = ((LAG_S * sr / frame_samples).round() as usize).max(1);
         let keep = (((cfg.beats as f64 + 1.0) * max_period_s + 1.0) * sr / frame_samples).ceil() as usize;
+        let keep = keep.next_power_of_two();
+        // a frame still in reach ends at most `keep` frames before the newest sample, and its
+        // window reaches `n_low` further back; one more window keeps the zeros before the
+        // stream's start intact while the first frames are in reach
+        let per_frame = (frame_samples as usize).div_ceil(factor);
+        let low_len = (keep * per_frame + 2 * n_low).next_power_of_two();
         HarmonicCue {
             cfg,
             sample_rate: sr,
             decimated: 0,
-            low: vec![0.0; n_low],
+            low: vec![0.0; low_len],
+            ends: vec![0; keep],
             input: Vec::with_capacity(frame_samples as usize),
             fresh: Vec::with_capacity(frame_samples as usize / factor + 1),
             delay_s: decimator.delay() as f64 / sr,
@@ -141,8 +163,10 @@ impl HarmonicCue {
             hops: 0,
             chroma: vec![[0.0; 12]; lag + 1],
             lag,
-            change: vec![0.0; keep.next_power_of_two()],
+            change: vec![0.0; keep],
             frames: 0,
+            computed: 0,
+            valid_from: 0,
             halved: false,
         }
     }
@@ -164,8 +188,9 @@ impl HarmonicCue {
         self.cfg.enabled && self.hops.is_multiple_of(self.every as u64)
     }
 
-    /// One chroma frame from the newest samples (`older` then `newer`, as the analyzer's ring
-    /// holds them), ending at stream time `frames * frame_samples`.
+    /// One chroma frame's samples, the newest (`older` then `newer`, as the analyzer's ring
+    /// holds them), ending at stream time `frames * frame_samples`: decimated and stored; the
+    /// chroma itself waits until [`Self::judge`] needs it.
     /// Slices that do not add up to [`Self::window`] are taken as silence (the stream's
     /// start, before a whole window has been heard).
     pub fn frame(&mut self, older: &[f32], newer: &[f32]) {
@@ -179,14 +204,46 @@ impl HarmonicCue {
         }
         self.fresh.clear();
         self.decimator.push(&self.input, &mut self.fresh);
-        let slots = self.low.len();
+        let m = self.low.len() - 1;
         for &y in &self.fresh {
-            self.low[(self.decimated as usize) % slots] = y;
+            self.low[(self.decimated as usize) & m] = y;
             self.decimated += 1;
         }
-        let split = (self.decimated as usize) % slots;
-        let (newer_low, older_low) = self.low.split_at(split);
-        let mags = self.spectrum.compute_from(older_low, newer_low);
+        let k = self.ends.len() - 1;
+        self.ends[(self.frames as usize) & k] = self.decimated;
+        self.frames += 1;
+    }
+
+    /// Computes the change of frames `from..frames` (those still stored), continuing from
+    /// the last computed frame, or starting afresh `lag` frames before `from` when that is
+    /// nearer or the frames before `from` were never computed.
+    fn compute_from(&mut self, from: u64) {
+        let from = from.max(self.frames.saturating_sub(self.change.len() as u64));
+        if from < self.valid_from || from > self.computed + self.lag as u64 {
+            let start = from.saturating_sub(self.lag as u64);
+            self.computed = start;
+            // frames before `lag` have no change to compute (they are 0 from the start)
+            self.valid_from = if start == 0 { 0 } else { start + self.lag as u64 };
+        }
+        while self.computed < self.frames {
+            self.compute(self.computed);
+            self.computed += 1;
+        }
+    }
+
+    /// Chroma and change of frame `j` from its stored samples (`j - lag` computed before it).
+    fn compute(&mut self, j: u64) {
+        let n = self.spectrum.size();
+        let end = self.ends[(j as usize) & (self.ends.len() - 1)];
+        // the `n` samples ending at `end`, the ring's two pieces (zeros before the start)
+        let len = self.low.len();
+        let start = (end as usize).wrapping_sub(n) & (len - 1);
+        let (older, newer) = if start + n <= len {
+            (&self.low[start..start + n], &self.low[..0])
+        } else {
+            (&self.low[start..], &self.low[..start + n - len])
+        };
+        let mags = self.spectrum.compute_from(older, newer);
         let mut c = [0.0f32; 12];
         for &(k, pc) in &self.bins {
             c[pc as usize] += mags[k];
@@ -198,19 +255,18 @@ impl HarmonicCue {
             c = [0.0; 12];
         }
         let slots = self.chroma.len();
-        let now = (self.frames as usize) % slots;
+        let now = (j as usize) % slots;
         self.chroma[now] = c;
         // the slot `lag` frames back is the one after `now` in a ring of lag + 1
         let then = &self.chroma[(now + 1) % slots];
         let past_norm = then.iter().map(|x| x * x).sum::<f32>();
-        let ch = if self.frames >= self.lag as u64 && norm > 1e-9 && past_norm > 0.5 {
+        let ch = if j >= self.lag as u64 && norm > 1e-9 && past_norm > 0.5 {
             1.0 - c.iter().zip(then).map(|(a, b)| a * b).sum::<f32>()
         } else {
             0.0
         };
         let m = self.change.len() - 1;
-        self.change[(self.frames as usize) & m] = ch.max(0.0);
-        self.frames += 1;
+        self.change[(j as usize) & m] = ch.max(0.0);
     }
 
     /// Stream time (s) at which chroma frame `j` ends.
@@ -218,19 +274,26 @@ impl HarmonicCue {
         (j + 1) as f64 * self.frame_samples / self.sample_rate
     }
 
+    /// The first frame that ends at or after `t` (frame j ends at `end_time(j)` in the
+    /// stream, but describes the audio `delay_s` earlier).
+    fn first_frame(&self, t: f64) -> u64 {
+        let per = self.frame_samples / self.sample_rate;
+        (((t + self.delay_s) / per).ceil() - 1.0).max(0.0) as u64
+    }
+
     /// Largest change of the frames ending in `[t, t + AFTER_S]`, or None if they are not all
     /// in the stored history yet (or any more).
     fn at(&self, t: f64) -> Option<f32> {
+        let j0 = self.first_frame(t);
         let per = self.frame_samples / self.sample_rate;
-        // frame j ends at end_time(j) in the stream, but describes the audio delay_s earlier
         let t = t + self.delay_s;
-        let j0 = ((t / per).ceil() - 1.0).max(0.0) as u64;
         let j1 = ((t + AFTER_S) / per).floor() as i64 - 1;
         let oldest = self.frames.saturating_sub(self.change.len() as u64);
         if j1 < j0 as i64 || j1 as u64 >= self.frames || j0 < oldest {
             return None;
         }
         debug_assert!(self.end_time(j0) >= t - 1e-9);
+        debug_assert!(j0 >= self.valid_from && (j1 as u64) < self.computed, "frames asked for were computed");
         let m = self.change.len() - 1;
         Some((j0..=j1 as u64).map(|j| self.change[(j as usize) & m]).fold(0.0, f32::max))
     }
@@ -244,6 +307,8 @@ impl HarmonicCue {
             self.halved = false;
             return keep;
         };
+        // the oldest frame read below is the first one of the oldest grid position
+        self.compute_from(self.first_frame(last_beat - self.cfg.beats as f64 * p));
         let (mut on, mut off) = (0.0f64, 0.0f64);
         let (mut on_wins, mut off_wins) = (0usize, 0usize);
         for k in 1..=self.cfg.beats {
@@ -340,6 +405,7 @@ mod tests {
             let mut cue = HarmonicCue::new(SR, HOP, 1.0, HarmonyConfig { min_wins, ..HarmonyConfig::default() });
             // 30 s of history with the same change everywhere...
             cue.frames = (30.0 * SR as f64 / cue.frame_samples) as u64;
+            cue.computed = cue.frames;
             cue.change.iter_mut().for_each(|c| *c = 0.1);
             // ... but three beats of the on-beat grid (k = 1..=3 back from 20 s) change a lot
             let last = 20.0;
@@ -356,6 +422,43 @@ mod tests {
         assert!(judge_with(0.0).halve, "the mean contrast alone halves");
         // it wins 3 of 12 comparisons (the rest tie): not a majority
         assert!(!judge_with(HarmonyConfig::default().min_wins).halve);
+    }
+
+    #[test]
+    fn lazily_computed_changes_equal_the_ones_computed_frame_by_frame_bit_for_bit() {
+        // a cue that computes every frame as it arrives, and one asked only now and then
+        // (with gaps longer than its reach, so it restarts, and short ones, so it continues)
+        let x = chord_changes(SR, 40.0, 0.45, 0.07);
+        let mut eager = HarmonicCue::new(SR, HOP, 1.0, HarmonyConfig::default());
+        let mut lazy = HarmonicCue::new(SR, HOP, 1.0, HarmonyConfig::default());
+        let n = eager.window();
+        let asks = [3.1, 3.4, 21.0, 21.6, 22.2, 39.9];
+        let mut next_ask = 0;
+        let mut checked = 0;
+        for end in (HOP..=x.len()).step_by(HOP) {
+            for cue in [&mut eager, &mut lazy] {
+                if cue.hop() {
+                    if end >= n { cue.frame(&x[end - n..end], &[]) } else { cue.frame(&[], &[]) }
+                }
+            }
+            eager.compute_from(0);
+            let now = end as f64 / SR as f64;
+            if next_ask < asks.len() && now >= asks[next_ask] {
+                next_ask += 1;
+                let (a, b) = (eager.judge(now - 0.2, Some(0.45)), lazy.judge(now - 0.2, Some(0.45)));
+                assert_eq!(a, b, "verdict at {now:.2} s");
+                let m = lazy.change.len() - 1;
+                for j in lazy.valid_from.max(lazy.frames.saturating_sub(lazy.change.len() as u64))..lazy.frames {
+                    let (e, l) = (eager.change[(j as usize) & m], lazy.change[(j as usize) & m]);
+                    assert_eq!(e.to_bits(), l.to_bits(), "frame {j} at {now:.2} s");
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(next_ask, asks.len());
+        assert!(checked > 2000, "only {checked} frames compared");
+        assert!(lazy.computed < eager.computed || lazy.valid_from > 0, "the lazy cue skipped frames");
+        assert!(eager.change.iter().any(|&c| c > 0.1), "the signal changes the chroma");
     }
 
     #[test]
