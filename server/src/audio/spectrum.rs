@@ -30,6 +30,9 @@ pub fn hann(n: usize) -> Vec<f32> {
     (0..n).map(|i| (0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n as f64).cos()) as f32).collect()
 }
 
+/// 20 / ln 10: dB of an amplitude from its natural log.
+const DB_PER_LN: f32 = 8.685_889_6;
+
 /// Maps an amplitude (linear, 1 = full scale) to the documented 0..1 display scale.
 pub fn amp_to_unit(amp: f32, tilt_db: f32) -> f32 {
     let db = 20.0 * amp.max(1e-9).log10() + tilt_db;
@@ -226,15 +229,26 @@ impl BandMap {
         BandMap { ranges, centre_bin, tilt, valid, zero_below }
     }
 
-    /// Fills `out` (64 values) with band amplitudes mapped to 0..1.
+    /// Fills `out` (64 values) with band amplitudes mapped to 0..1: [`amp_to_unit`] to within
+    /// 1e-6 (the unit test sweeps every band from its zero bound to 0 dBFS and beyond).
+    ///
+    /// The amplitudes first, then the dB mapping of all 64 at once with [`super::fast_ln`]:
+    /// one loop that vectorises, where a `log10` call per band was 2.7% of the analysis's
+    /// instructions. Below a band's `zero_below` the value is exactly 0, as before; the log
+    /// is taken of at least that bound, so its argument is always a normal positive float.
     pub fn bands(&self, mags: &[f32], out: &mut [f32]) {
+        let mut amp = [0.0f32; NUM_BANDS];
+        for (b, a) in amp.iter_mut().enumerate() {
+            if self.valid[b] {
+                *a = self.band_amp(mags, b);
+            }
+        }
+        let out = &mut out[..NUM_BANDS];
+        let (zb, tilt) = (&self.zero_below[..NUM_BANDS], &self.tilt[..NUM_BANDS]);
         for b in 0..NUM_BANDS {
-            out[b] = if self.valid[b] {
-                let a = self.band_amp(mags, b);
-                if a < self.zero_below[b] { 0.0 } else { amp_to_unit(a, self.tilt[b]) }
-            } else {
-                0.0
-            };
+            let db = DB_PER_LN * super::fast_ln::ln(amp[b].max(zb[b])) + tilt[b];
+            let v = ((db - FLOOR_DB) / -FLOOR_DB).clamp(0.0, 1.0);
+            out[b] = if amp[b] < zb[b] { 0.0 } else { v };
         }
     }
 
@@ -375,6 +389,42 @@ mod tests {
             }
         }
         assert!(checked_zero > 4000 * NUM_BANDS);
+    }
+
+    #[test]
+    fn bands_map_amplitudes_as_amp_to_unit_does_within_1e_6() {
+        // one bin per band carries the amplitude (a band's value is the largest of its bins,
+        // or its centre's interpolation where it holds no bin), swept over 100 dB from just
+        // under the band's zero bound
+        let map = BandMap::new(44_100, 2048);
+        let mut mags = vec![0.0f32; 1025];
+        let mut out = vec![0.0f32; NUM_BANDS];
+        let (mut worst, mut nonzero) = (0.0f32, 0);
+        for step in 0..=4000 {
+            let gain = 10f32.powf(step as f32 / 4000.0 * 5.0) * 0.999;
+            mags.iter_mut().for_each(|m| *m = 0.0);
+            let mut want = [0.0f32; NUM_BANDS];
+            for b in 0..NUM_BANDS {
+                let a = map.zero_below[b] * gain;
+                let (first, last) = map.ranges[b];
+                if first < last {
+                    mags[first] = a;
+                }
+            }
+            for (b, w) in want.iter_mut().enumerate() {
+                let a = map.band_amp(&mags, b);
+                *w = if !map.valid[b] || a < map.zero_below[b] { 0.0 } else { amp_to_unit(a, map.tilt[b]) };
+            }
+            map.bands(&mags, &mut out);
+            for b in 0..NUM_BANDS {
+                worst = worst.max((out[b] - want[b]).abs());
+                assert_eq!(out[b] == 0.0, want[b] == 0.0, "band {b} gain {gain}: {} vs {}", out[b], want[b]);
+                nonzero += usize::from(out[b] > 0.0 && out[b] < 1.0);
+            }
+        }
+        eprintln!("largest difference {worst:e}");
+        assert!(worst <= 1e-6, "largest difference {worst:e}");
+        assert!(nonzero > 100_000, "{nonzero} values inside (0, 1)");
     }
 
     #[test]
