@@ -6,6 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// Version of the serialised frame layout. Consumers reject frames of another major version.
 pub const FRAME_VERSION: u32 = 1;
@@ -154,8 +155,10 @@ pub struct ParamFrame {
     /// True time in seconds of the onsets reported in this frame (usually 0 or 1 entries).
     pub onset_times: Vec<f64>,
     pub beat: Beat,
-    /// Named LFO and sequencer outputs, on the tracked beat clock.
-    pub lfos: BTreeMap<String, f32>,
+    /// Named LFO and sequencer outputs, on the tracked beat clock. The names are shared
+    /// (`Arc<str>`): every frame's map holds the same names, and cloning a `String` per name
+    /// per frame was 1.5% of the analysis's instructions (serialised as plain strings).
+    pub lfos: BTreeMap<Arc<str>, f32>,
     pub mood: Mood,
     /// Visual configuration from the mood (palette, fog, flight, exposure, bloom).
     pub visual: Visual,

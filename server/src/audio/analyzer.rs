@@ -163,7 +163,7 @@ pub struct Analyzer {
     seq_trigger: Vec<Option<f64>>,
     /// Every frame's `lfos` map: the LFO and sequencer names with placeholder values, cloned
     /// per frame (inserting the names one by one searched and rebalanced the map every frame).
-    lfo_keys: std::collections::BTreeMap<String, f32>,
+    lfo_keys: std::collections::BTreeMap<std::sync::Arc<str>, f32>,
     /// Per LFO, then per sequencer: the position of its name in `lfo_keys` (sorted order).
     lfo_slot: Vec<usize>,
     /// This frame's values by position in `lfo_keys` (scratch).
@@ -198,9 +198,9 @@ impl Analyzer {
         let max_frame = (sample_rate as f64 / cfg.fps as f64).ceil() as usize + 1;
         let env = Envelope::new(cfg.level_attack_s, cfg.level_release_s);
         let names = || cfg.lfos.iter().map(|l| &l.name).chain(cfg.sequencers.iter().map(|s| &s.name));
-        let lfo_keys: std::collections::BTreeMap<String, f32> = names().map(|n| (n.clone(), 0.0)).collect();
+        let lfo_keys: std::collections::BTreeMap<std::sync::Arc<str>, f32> = names().map(|n| (n.as_str().into(), 0.0)).collect();
         // a name's position among the sorted keys is the number of keys before it
-        let lfo_slot: Vec<usize> = names().map(|n| lfo_keys.range::<String, _>(..n.clone()).count()).collect();
+        let lfo_slot: Vec<usize> = names().map(|n| lfo_keys.keys().take_while(|k| &***k < n.as_str()).count()).collect();
         let mut a = Analyzer {
             sample_rate,
             channels,

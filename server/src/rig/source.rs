@@ -120,7 +120,7 @@ impl Source {
             Source::OnsetStrength => f.onset_strength,
             Source::MoodEnergy => f.mood.energy,
             Source::MoodValence => f.mood.valence,
-            Source::Lfo(name) => f.lfos.get(name).copied().unwrap_or(0.0),
+            Source::Lfo(name) => f.lfos.get(name.as_str()).copied().unwrap_or(0.0),
             Source::Band(i) => f.bands.get(*i).copied().unwrap_or(0.0),
             Source::Time => f.time as f32,
             Source::Const => 0.0,
