@@ -651,74 +651,68 @@ fn ring_write(ring: &mut [f32], total: u64, src: &[f32]) {
 /// Peak-preserving downsample: each output point is the sample of largest magnitude in its
 /// slice of the frame (sign kept); with fewer samples than points, samples repeat.
 pub fn fill_waveform(samples: &[f32], out: &mut [f32]) {
-    let m = samples.len();
-    let p = out.len();
+    let (m, p) = (samples.len(), out.len());
     if m == 0 {
         out.iter_mut().for_each(|v| *v = 0.0);
         return;
     }
-    let louder = |s: f32, best: f32| if s.abs() > best.abs() { s } else { best };
-    if m >= p {
-        // Every slice holds `len` or `len + 1` samples: scan `len` of them, then the extra one
-        // where there is one, so the loop's trip count is the same for every point (a slice
-        // length that alternated between 5 and 6 mispredicted its loop exit every few points).
-        // Same scan, same result as the general loop below: the first loudest sample.
-        let len = m / p;
-        let point = |a: usize, b: usize| {
-            let mut best = samples[a];
-            for &s in &samples[a + 1..a + len] {
-                best = louder(s, best);
-            }
-            let extra = samples[(a + len).min(m - 1)];
-            best = if b - a > len { louder(extra, best) } else { best };
-            best.clamp(-1.0, 1.0)
-        };
-        // Slice boundaries i m / p stepped exactly by quotient and remainder: two 64-bit
-        // divides per point (256 per frame) cost more than the scan itself.
-        let (dq, dr) = (m / p, m % p);
-        let (mut q, mut r) = (0usize, 0usize);
-        let mut next = move || {
-            q += dq;
-            r += dr;
-            if r >= p {
-                r -= p;
-                q += 1;
-            }
-            q
-        };
-        // four points side by side (the same scan per point, in lanes that vectorise)
-        let mut quads = out.chunks_exact_mut(4);
-        let mut start = 0;
-        for quad in &mut quads {
-            let mut bounds = [start; 5];
-            for k in 1..5 {
-                bounds[k] = next();
-            }
-            start = bounds[4];
-            let a: [usize; 4] = std::array::from_fn(|k| bounds[k]);
-            // each point's first `len` samples as one slice (a slice holds at least `len`):
-            // one bounds check per point instead of one per sample
-            let segs: [&[f32]; 4] = std::array::from_fn(|k| &samples[a[k]..a[k] + len]);
-            let mut best: [f32; 4] = std::array::from_fn(|k| segs[k][0]);
-            for j in 1..len {
-                let s: [f32; 4] = std::array::from_fn(|k| segs[k][j]);
-                for k in 0..4 {
-                    best[k] = louder(s[k], best[k]);
-                }
-            }
-            let extra: [f32; 4] = std::array::from_fn(|k| samples[(a[k] + len).min(m - 1)]);
-            for k in 0..4 {
-                best[k] = if bounds[k + 1] - a[k] > len { louder(extra[k], best[k]) } else { best[k] };
-                quad[k] = best[k].clamp(-1.0, 1.0);
-            }
-        }
-        for o in quads.into_remainder() {
-            let b = next();
-            *o = point(start, b);
-            start = b;
-        }
-        return;
+    if m < p {
+        return waveform_by_division(samples, out);
     }
+    // Every slice holds `len` or `len + 1` samples. The scan of the first `len` is unrolled
+    // for a length known at compile time (1-16 covers 8-192 kHz at 60 fps and more), so the
+    // trip count never varies (a slice length alternating between 5 and 6 mispredicted its
+    // loop exit every few points) and no lanes need gathering (scanning four points side by
+    // side compiled to gather instructions, the slowest part of the frame).
+    macro_rules! fixed {
+        ($($l:literal)*) => {
+            match m / p {
+                $($l => waveform_scan::<$l>(samples, out),)*
+                _ => waveform_by_division(samples, out),
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+/// The sample of larger magnitude, `best` on a tie: scanning in order keeps the first loudest.
+#[inline(always)]
+fn louder(s: f32, best: f32) -> f32 {
+    if s.abs() > best.abs() { s } else { best }
+}
+
+/// [`fill_waveform`] where every slice holds `L` or `L + 1` samples (`m / p == L`).
+fn waveform_scan<const L: usize>(samples: &[f32], out: &mut [f32]) {
+    let (m, p) = (samples.len(), out.len());
+    // Slice boundaries i m / p stepped exactly by quotient and remainder: two 64-bit divides
+    // per point (256 per frame) cost more than the scan itself.
+    let (dq, dr) = (m / p, m % p);
+    let (mut a, mut r) = (0usize, 0usize);
+    for o in out.iter_mut() {
+        let mut b = a + dq;
+        r += dr;
+        if r >= p {
+            r -= p;
+            b += 1;
+        }
+        let seg: &[f32; L] = samples[a..a + L].try_into().expect("a slice holds at least L samples");
+        let mut best = seg[0];
+        for &s in &seg[1..] {
+            best = louder(s, best);
+        }
+        // the extra sample where the slice has one (read unconditionally, kept by a select)
+        let extra = samples[(a + L).min(m - 1)];
+        best = if b - a > L { louder(extra, best) } else { best };
+        *o = best.clamp(-1.0, 1.0);
+        a = b;
+    }
+}
+
+/// [`fill_waveform`] for any lengths, each slice's bounds by division: fewer samples than
+/// points (samples repeat), slices longer than the unrolled scans, and the reference the
+/// unit test holds them to.
+fn waveform_by_division(samples: &[f32], out: &mut [f32]) {
+    let (m, p) = (samples.len(), out.len());
     for (i, o) in out.iter_mut().enumerate() {
         let a = i * m / p;
         let b = ((i + 1) * m / p).max(a + 1).min(m);
@@ -819,4 +813,37 @@ pub fn analyze(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn Fn
         sample_rate: audio.sample_rate,
         channels: audio.channels,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn unrolled_waveform_scans_equal_the_division_loop_bit_for_bit() {
+        // frame lengths from under one sample per point to past the unrolled lengths, with
+        // ties of equal magnitude and opposite sign (the first one must win) and large values
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let p = WAVEFORM_POINTS;
+        let mut compared = 0;
+        for m in (1..40).chain((p - 3..=17 * p + 5).step_by(7)) {
+            let x: Vec<f32> = (0..m)
+                .map(|i| match i % 11 {
+                    3 => 0.5,
+                    4 => -0.5,
+                    7 => rng.random_range(-3.0f32..3.0),
+                    _ => rng.random_range(-1.0f32..1.0),
+                })
+                .collect();
+            let (mut fast, mut reference) = (vec![9.0f32; p], vec![7.0f32; p]);
+            fill_waveform(&x, &mut fast);
+            waveform_by_division(&x, &mut reference);
+            for (i, (f, r)) in fast.iter().zip(&reference).enumerate() {
+                assert_eq!(f.to_bits(), r.to_bits(), "{m} samples, point {i}");
+            }
+            compared += 1;
+        }
+        assert!(compared > 300);
+    }
 }
