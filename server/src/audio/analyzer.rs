@@ -700,9 +700,12 @@ fn waveform_scan<const L: usize>(samples: &[f32], out: &mut [f32]) {
         for &s in &seg[1..] {
             best = louder(s, best);
         }
-        // the extra sample where the slice has one (read unconditionally, kept by a select)
+        // the extra sample where the slice has one: read unconditionally and kept by a mask
+        // (written as a select, it compiled to a branch on the data that mispredicted often)
         let extra = samples[(a + L).min(m - 1)];
-        best = if b - a > L { louder(extra, best) } else { best };
+        let take = u32::from(b - a > L) & u32::from(extra.abs() > best.abs());
+        let mask = take.wrapping_neg();
+        best = f32::from_bits((extra.to_bits() & mask) | (best.to_bits() & !mask));
         *o = best.clamp(-1.0, 1.0);
         a = b;
     }
