@@ -75,6 +75,7 @@ pub fn half_band(transition: f64, atten_db: f64) -> Vec<f64> {
 }
 
 /// One halving stage: the half-band filter, and its input's last `len - 1` samples.
+#[derive(Clone)]
 struct Stage {
     /// The taps at even positions `h[0], h[2], ..., h[len-1]` (those at odd positions are 0
     /// but the centre's).
@@ -168,6 +169,7 @@ impl Stage {
 }
 
 /// Streaming decimation by `factor` (a power of two) that keeps `0..keep_hz`.
+#[derive(Clone)]
 pub struct Decimator {
     factor: usize,
     stages: Vec<Stage>,

@@ -18,13 +18,15 @@
 //! position's change is the largest change in the 150 ms after it (the window ends after the
 //! note). All of it is causal: the analyzer feeds it hop by hop and asks only about the past.
 //!
-//! The chroma is computed lazily. Every chroma frame's decimated samples are kept (the
-//! decimation filters must hear every sample, in order), but its FFT, chroma and change are
-//! computed only when [`HarmonicCue::judge`] asks about a doubled tempo, for the frames it
-//! reads. Each is a function of the stored samples alone, so a frame computed late has the
-//! same bits as one computed as it arrived; a song whose tempo is never doubled (most of
-//! them) computes none, and a doubled one computes each frame once, as before (computed
-//! eagerly, the chroma was 50 M of the 639 M instructions `analyze()` took for music000).
+//! The chroma is computed lazily. Every chroma frame's input samples are kept for as far
+//! back as [`HarmonicCue::judge`] can ask (about 14 s), but they are decimated and their FFT,
+//! chroma and change computed only when it asks about a doubled tempo, for the frames it
+//! reads. The decimation filters are FIR, so an output depends only on a bounded stretch of
+//! input: restarted from fresh filters that much earlier (`lead` frames), the pipeline gives
+//! the same bits as one that ran from the stream's start. A song whose tempo is never doubled
+//! (most of them) computes none of it, and a doubled one computes each frame once, as before.
+//! Run eagerly, the chroma was 50 M and the decimation 31 M of the 639 M instructions
+//! `analyze()` took for music000; the price is the kept input, 2.5 MB at 44.1 kHz.
 
 use super::decimate::{factor_for, Decimator};
 use super::spectrum::Spectrum;
@@ -86,16 +88,19 @@ pub struct HarmonicCue {
     cfg: HarmonyConfig,
     sample_rate: f64,
     decimator: Decimator,
-    /// Decimated samples so far.
+    /// A fresh copy of the filters, for restarts.
+    pristine: Decimator,
+    /// The input of the last `raw_frames` chroma frames (`frame_samples` each; frame `j` in
+    /// slot `j % raw_frames`).
+    raw: Vec<f32>,
+    raw_frames: usize,
+    /// Decimated samples since the pipeline's last (re)start, counted from the stream start.
     decimated: u64,
-    /// Decimated samples (ring, a power of two long): the FFT windows of every chroma frame
-    /// that [`Self::change`] can still hold, plus one window (zeros before the stream start).
+    /// The newest `spectrum.size()` decimated samples (ring).
     low: Vec<f32>,
-    /// Per chroma frame (ring as long as `change`): the decimated samples heard at its end.
-    ends: Vec<u64>,
-    /// Scratch: the input samples a chroma frame reads, in one piece, and its new decimated
-    /// samples.
-    input: Vec<f32>,
+    /// Decimated samples per chroma frame (`frame_samples / factor`, exact).
+    per_frame: u64,
+    /// Scratch: a chroma frame's new decimated samples.
     fresh: Vec<f32>,
     /// The filter's delay in seconds: a chroma frame describes the audio this much before
     /// its end.
@@ -113,10 +118,15 @@ pub struct HarmonicCue {
     /// Change per chroma frame (ring, a power of two long), and the number of frames so far.
     change: Vec<f32>,
     frames: u64,
-    /// Frames `valid_from..computed` have their change in `change`; `chroma` holds the
-    /// chroma of the `lag + 1` frames before `computed`.
-    computed: u64,
+    /// Frames before `done` went through the pipeline since its last (re)start; those from
+    /// `valid_from` on have their change in `change`, and `chroma` holds the chroma of the
+    /// `lag + 1` frames before `done`.
+    done: u64,
     valid_from: u64,
+    /// How many frames back `judge` can ask about, and how many frames a restart needs
+    /// before its changes are exact (the filters' memory, the FFT window, the change lag).
+    reach: u64,
+    lead: u64,
     halved: bool,
 }
 
@@ -140,20 +150,26 @@ impl HarmonicCue {
             .collect();
         let lag = ((LAG_S * sr / frame_samples).round() as usize).max(1);
         let keep = (((cfg.beats as f64 + 1.0) * max_period_s + 1.0) * sr / frame_samples).ceil() as usize;
-        let keep = keep.next_power_of_two();
-        // a frame still in reach ends at most `keep` frames before the newest sample, and its
-        // window reaches `n_low` further back; one more window keeps the zeros before the
-        // stream's start intact while the first frames are in reach
-        let per_frame = (frame_samples as usize).div_ceil(factor);
-        let low_len = (keep * per_frame + 2 * n_low).next_power_of_two();
+        let fs = frame_samples as usize;
+        assert!(fs.is_multiple_of(factor), "a chroma frame is a whole number of decimated samples");
+        let per_frame = fs / factor;
+        // frames until a restarted filter chain's outputs are exact: each stage remembers its
+        // last len - 1 inputs, at its own rate (a stage's input sample spans 2^k raw ones)
+        let memory: usize = decimator.stage_lengths().iter().enumerate().map(|(k, len)| (len + 1) << k).sum();
+        let warm = memory.div_ceil(fs) + 1;
+        let win = n_low.div_ceil(per_frame);
+        let lead = warm + win + lag;
+        let raw_frames = keep + lead + 1;
         HarmonicCue {
             cfg,
             sample_rate: sr,
+            pristine: decimator.clone(),
+            raw: vec![0.0; raw_frames * fs],
+            raw_frames,
             decimated: 0,
-            low: vec![0.0; low_len],
-            ends: vec![0; keep],
-            input: Vec::with_capacity(frame_samples as usize),
-            fresh: Vec::with_capacity(frame_samples as usize / factor + 1),
+            low: vec![0.0; n_low],
+            per_frame: per_frame as u64,
+            fresh: Vec::with_capacity(per_frame),
             delay_s: decimator.delay() as f64 / sr,
             decimator,
             spectrum: Spectrum::new(n_low),
@@ -163,10 +179,12 @@ impl HarmonicCue {
             hops: 0,
             chroma: vec![[0.0; 12]; lag + 1],
             lag,
-            change: vec![0.0; keep],
+            change: vec![0.0; keep.next_power_of_two()],
             frames: 0,
-            computed: 0,
+            done: 0,
             valid_from: 0,
+            reach: keep as u64,
+            lead: lead as u64,
             halved: false,
         }
     }
@@ -189,61 +207,62 @@ impl HarmonicCue {
     }
 
     /// One chroma frame's samples, the newest (`older` then `newer`, as the analyzer's ring
-    /// holds them), ending at stream time `frames * frame_samples`: decimated and stored; the
-    /// chroma itself waits until [`Self::judge`] needs it.
+    /// holds them), ending at stream time `frames * frame_samples`: stored; decimation and
+    /// chroma wait until [`Self::judge`] needs them.
     /// Slices that do not add up to [`Self::window`] are taken as silence (the stream's
     /// start, before a whole window has been heard).
     pub fn frame(&mut self, older: &[f32], newer: &[f32]) {
         let w = self.window();
-        self.input.clear();
+        let slot = (self.frames as usize % self.raw_frames) * w;
+        let dst = &mut self.raw[slot..slot + w];
         if older.len() + newer.len() == w {
-            self.input.extend_from_slice(older);
-            self.input.extend_from_slice(newer);
+            dst[..older.len()].copy_from_slice(older);
+            dst[older.len()..].copy_from_slice(newer);
         } else {
-            self.input.resize(w, 0.0);
+            dst.fill(0.0);
         }
-        self.fresh.clear();
-        self.decimator.push(&self.input, &mut self.fresh);
-        let m = self.low.len() - 1;
-        for &y in &self.fresh {
-            self.low[(self.decimated as usize) & m] = y;
-            self.decimated += 1;
-        }
-        let k = self.ends.len() - 1;
-        self.ends[(self.frames as usize) & k] = self.decimated;
         self.frames += 1;
     }
 
-    /// Computes the change of frames `from..frames` (those still stored), continuing from
-    /// the last computed frame, or starting afresh `lag` frames before `from` when that is
-    /// nearer or the frames before `from` were never computed.
+    /// Brings the change of frames `from..frames` (those within reach) up to date: continues
+    /// the pipeline where it stopped, or restarts it from fresh filters `lead` frames before
+    /// `from` when it stopped further back than that or started after `from`.
     fn compute_from(&mut self, from: u64) {
-        let from = from.max(self.frames.saturating_sub(self.change.len() as u64));
-        if from < self.valid_from || from > self.computed + self.lag as u64 {
-            let start = from.saturating_sub(self.lag as u64);
-            self.computed = start;
-            // frames before `lag` have no change to compute (they are 0 from the start)
-            self.valid_from = if start == 0 { 0 } else { start + self.lag as u64 };
+        let from = from.max(self.frames.saturating_sub(self.reach));
+        if from < self.valid_from || from > self.done + self.lead {
+            let start = from.saturating_sub(self.lead);
+            self.decimator = self.pristine.clone();
+            self.low.fill(0.0);
+            self.chroma.iter_mut().for_each(|c| *c = [0.0; 12]);
+            self.decimated = start * self.per_frame;
+            self.done = start;
+            // from the stream's start the pipeline is the one that ran from the start
+            self.valid_from = if start == 0 { 0 } else { start + self.lead };
         }
-        while self.computed < self.frames {
-            self.compute(self.computed);
-            self.computed += 1;
+        while self.done < self.frames {
+            self.process(self.done);
+            self.done += 1;
         }
     }
 
-    /// Chroma and change of frame `j` from its stored samples (`j - lag` computed before it).
-    fn compute(&mut self, j: u64) {
-        let n = self.spectrum.size();
-        let end = self.ends[(j as usize) & (self.ends.len() - 1)];
-        // the `n` samples ending at `end`, the ring's two pieces (zeros before the start)
-        let len = self.low.len();
-        let start = (end as usize).wrapping_sub(n) & (len - 1);
-        let (older, newer) = if start + n <= len {
-            (&self.low[start..start + n], &self.low[..0])
-        } else {
-            (&self.low[start..], &self.low[..start + n - len])
-        };
-        let mags = self.spectrum.compute_from(older, newer);
+    /// Decimates frame `j`'s stored input and, unless it only warms the filters up, computes
+    /// its chroma and change (`j - lag` went through just before).
+    fn process(&mut self, j: u64) {
+        let w = self.window();
+        let slot = (j as usize % self.raw_frames) * w;
+        self.fresh.clear();
+        self.decimator.push(&self.raw[slot..slot + w], &mut self.fresh);
+        let n = self.low.len();
+        for &y in &self.fresh {
+            self.low[(self.decimated as usize) & (n - 1)] = y;
+            self.decimated += 1;
+        }
+        if j + (self.lag as u64) < self.valid_from {
+            return; // neither this frame's change nor any change it enters is exact yet
+        }
+        let split = (self.decimated as usize) & (n - 1);
+        let (newer_low, older_low) = self.low.split_at(split);
+        let mags = self.spectrum.compute_from(older_low, newer_low);
         let mut c = [0.0f32; 12];
         for &(k, pc) in &self.bins {
             c[pc as usize] += mags[k];
@@ -288,12 +307,12 @@ impl HarmonicCue {
         let per = self.frame_samples / self.sample_rate;
         let t = t + self.delay_s;
         let j1 = ((t + AFTER_S) / per).floor() as i64 - 1;
-        let oldest = self.frames.saturating_sub(self.change.len() as u64);
+        let oldest = self.frames.saturating_sub(self.reach);
         if j1 < j0 as i64 || j1 as u64 >= self.frames || j0 < oldest {
             return None;
         }
         debug_assert!(self.end_time(j0) >= t - 1e-9);
-        debug_assert!(j0 >= self.valid_from && (j1 as u64) < self.computed, "frames asked for were computed");
+        debug_assert!(j0 >= self.valid_from && (j1 as u64) < self.done, "frames asked for were computed");
         let m = self.change.len() - 1;
         Some((j0..=j1 as u64).map(|j| self.change[(j as usize) & m]).fold(0.0, f32::max))
     }
@@ -403,9 +422,9 @@ mod tests {
         let p = 0.6;
         let judge_with = |min_wins: f32| {
             let mut cue = HarmonicCue::new(SR, HOP, 1.0, HarmonyConfig { min_wins, ..HarmonyConfig::default() });
-            // 30 s of history with the same change everywhere...
-            cue.frames = (30.0 * SR as f64 / cue.frame_samples) as u64;
-            cue.computed = cue.frames;
+            // 21 s of history with the same change everywhere...
+            cue.frames = (21.0 * SR as f64 / cue.frame_samples) as u64;
+            cue.done = cue.frames;
             cue.change.iter_mut().for_each(|c| *c = 0.1);
             // ... but three beats of the on-beat grid (k = 1..=3 back from 20 s) change a lot
             let last = 20.0;
@@ -448,7 +467,7 @@ mod tests {
                 let (a, b) = (eager.judge(now - 0.2, Some(0.45)), lazy.judge(now - 0.2, Some(0.45)));
                 assert_eq!(a, b, "verdict at {now:.2} s");
                 let m = lazy.change.len() - 1;
-                for j in lazy.valid_from.max(lazy.frames.saturating_sub(lazy.change.len() as u64))..lazy.frames {
+                for j in lazy.valid_from.max(lazy.frames.saturating_sub(lazy.reach))..lazy.frames {
                     let (e, l) = (eager.change[(j as usize) & m], lazy.change[(j as usize) & m]);
                     assert_eq!(e.to_bits(), l.to_bits(), "frame {j} at {now:.2} s");
                     checked += 1;
@@ -457,7 +476,7 @@ mod tests {
         }
         assert_eq!(next_ask, asks.len());
         assert!(checked > 2000, "only {checked} frames compared");
-        assert!(lazy.computed < eager.computed || lazy.valid_from > 0, "the lazy cue skipped frames");
+        assert!(lazy.valid_from > 0, "the lazy cue restarted (and skipped frames)");
         assert!(eager.change.iter().any(|&c| c > 0.1), "the signal changes the chroma");
     }
 
