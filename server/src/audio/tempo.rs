@@ -35,7 +35,9 @@ pub struct TempoConfig {
     pub prior_octaves: f32,
     /// Half-beat / whole-beat autocorrelation ratio above which the tempo is doubled.
     pub double_ratio: f32,
-    /// Re-estimate every this many seconds.
+    /// Re-estimate every this many seconds (0.1: 30 estimates per forgetting time; 0.05 gave
+    /// the same beat, onset and downbeat scores on all ten test songs for 4.5% more of the
+    /// analysis's instructions).
     pub update_s: f32,
     /// Audio needed before a first estimate.
     pub warmup_s: f32,
@@ -59,7 +61,7 @@ impl Default for TempoConfig {
             prior_bpm: 120.0,
             prior_octaves: 1.5,
             double_ratio: 0.85,
-            update_s: 0.05,
+            update_s: 0.1,
             warmup_s: 2.0,
             min_confidence: 0.1,
             switch_margin: 0.1,
