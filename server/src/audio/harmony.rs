@@ -151,6 +151,8 @@ impl HarmonicCue {
         let lag = ((LAG_S * sr / frame_samples).round() as usize).max(1);
         let keep = (((cfg.beats as f64 + 1.0) * max_period_s + 1.0) * sr / frame_samples).ceil() as usize;
         let fs = frame_samples as usize;
+        // the hop (a power of two near 5.8 ms) is far longer than the factor (a power of two
+        // of at most sr / 5000 samples), so it is a multiple of it at every rate accepted
         assert!(fs.is_multiple_of(factor), "a chroma frame is a whole number of decimated samples");
         let per_frame = fs / factor;
         // frames until a restarted filter chain's outputs are exact: each stage remembers its
@@ -478,6 +480,16 @@ mod tests {
         assert!(checked > 2000, "only {checked} frames compared");
         assert!(lazy.valid_from > 0, "the lazy cue restarted (and skipped frames)");
         assert!(eager.change.iter().any(|&c| c > 0.1), "the signal changes the chroma");
+    }
+
+    #[test]
+    fn every_accepted_sample_rate_gives_whole_decimated_frames() {
+        // HarmonicCue::new asserts it; the analyzer accepts 8-192 kHz
+        for sr in (8_000..=192_000).step_by(1_000).chain([11_025, 22_050, 44_100, 88_200, 176_400]) {
+            let hop = super::super::onset::onset_hop(sr);
+            let cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
+            assert_eq!(cue.per_frame * cue.pristine.factor() as u64, cue.frame_samples as u64, "{sr} Hz");
+        }
     }
 
     #[test]
