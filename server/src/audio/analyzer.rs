@@ -284,6 +284,13 @@ impl Analyzer {
     /// returns the frames completed by them.
     pub fn push(&mut self, interleaved: &[f32]) -> Vec<ParamFrame> {
         let mut out = Vec::new();
+        self.push_into(interleaved, &mut out);
+        out
+    }
+
+    /// [`Self::push`] appending the frames to `out` (the offline path fills one vector
+    /// reserved for the whole song, with no vector per chunk to grow and move).
+    pub fn push_into(&mut self, interleaved: &[f32], out: &mut Vec<ParamFrame>) {
         let ch = self.channels as usize;
         let mut rest = interleaved;
         if !self.carry.is_empty() {
@@ -293,7 +300,7 @@ impl Analyzer {
             rest = &rest[take..];
             if self.carry.len() == ch {
                 let frame = std::mem::take(&mut self.carry);
-                self.sample_frame(&frame, &mut out);
+                self.sample_frame(&frame, out);
                 self.carry = frame;
                 self.carry.clear();
             }
@@ -311,10 +318,9 @@ impl Analyzer {
             let n = until.min(whole - i);
             self.mix_run(&body[i * ch..(i + n) * ch]);
             i += n;
-            self.boundaries(&mut out);
+            self.boundaries(out);
         }
         self.carry.extend_from_slice(tail);
-        out
     }
 
     /// Mixes, sanitises and stores a run of whole sample frames that crosses no boundary.
@@ -780,7 +786,7 @@ pub fn analyze(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn Fn
     let mut beats = Vec::new();
     let mut done = 0;
     for c in audio.interleaved.chunks(chunk) {
-        frames.extend(an.push(c));
+        an.push_into(c, &mut frames);
         beats.extend(an.take_beats());
         done += c.len();
         progress(done as f32 / total as f32);
