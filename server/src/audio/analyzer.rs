@@ -23,6 +23,7 @@ use super::tempo::{TempoConfig, TempoEstimator};
 use crate::frame::{Beat, Groups, ParamFrame, NUM_BANDS, WAVEFORM_POINTS};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
+use std::ops::Bound::{Excluded, Unbounded};
 
 /// Band-group frequency ranges (Hz) for levels and hits: bass, mid, high, all.
 pub const GROUP_RANGES_HZ: [(f32, f32); 4] = [(20.0, 150.0), (150.0, 2000.0), (2000.0, 16_000.0), (20.0, 16_000.0)];
@@ -200,7 +201,7 @@ impl Analyzer {
         let names = || cfg.lfos.iter().map(|l| &l.name).chain(cfg.sequencers.iter().map(|s| &s.name));
         let lfo_keys: std::collections::BTreeMap<std::sync::Arc<str>, f32> = names().map(|n| (n.as_str().into(), 0.0)).collect();
         // a name's position among the sorted keys is the number of keys before it
-        let lfo_slot: Vec<usize> = names().map(|n| lfo_keys.keys().take_while(|k| &***k < n.as_str()).count()).collect();
+        let lfo_slot: Vec<usize> = names().map(|n| lfo_keys.range::<str, _>((Unbounded, Excluded(n.as_str()))).count()).collect();
         let mut a = Analyzer {
             sample_rate,
             channels,

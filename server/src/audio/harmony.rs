@@ -235,7 +235,7 @@ impl HarmonicCue {
             let start = from.saturating_sub(self.lead);
             self.decimator = self.pristine.clone();
             self.low.fill(0.0);
-            self.chroma.iter_mut().for_each(|c| *c = [0.0; 12]);
+            self.chroma.fill([0.0; 12]);
             self.decimated = start * self.per_frame;
             self.done = start;
             // from the stream's start the pipeline is the one that ran from the start

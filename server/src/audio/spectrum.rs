@@ -193,9 +193,9 @@ pub struct BandMap {
     /// Per band: false when the band lies above Nyquist (always 0).
     valid: Vec<bool>,
     /// Per band: amplitudes below this map to exactly 0 ([`amp_to_unit`] clamps them), so
-    /// their `log10` is skipped (a third of the bands of a typical song's frames). The bound
-    /// sits 0.0009 dB under the floor, far beyond the few 1e-5 dB of f32 rounding in the
-    /// dB mapping, so no amplitude that maps above 0 is below it.
+    /// `bands` sets them to 0 and takes the log of at least this bound. The bound sits
+    /// 0.0009 dB under the floor, far beyond the few 1e-5 dB of f32 rounding in the dB
+    /// mapping, so no amplitude that maps above 0 is below it.
     zero_below: Vec<f32>,
 }
 
