@@ -31,7 +31,7 @@ pub fn hann(n: usize) -> Vec<f32> {
 }
 
 /// 20 / ln 10: dB of an amplitude from its natural log.
-const DB_PER_LN: f32 = 8.685_889_6;
+const DB_PER_LN: f32 = 8.685_889;
 
 /// Maps an amplitude (linear, 1 = full scale) to the documented 0..1 display scale.
 pub fn amp_to_unit(amp: f32, tilt_db: f32) -> f32 {
