@@ -183,3 +183,84 @@ fn float_wav_with_nan_and_inf_samples_is_sanitised() {
     let got = decode_bytes(wav, Some("nan.wav")).unwrap();
     assert_eq!(got.interleaved, vec![0.1, 0.0, 0.0, -0.2]);
 }
+
+/// One seeded corruption of `bytes`: bit flips, a cut, garbage in the header, random bytes
+/// inserted, a stretch zeroed or repeated (what a broken download or a bad disk produces).
+fn corrupt(bytes: &[u8], rng: &mut impl rand::Rng) -> Vec<u8> {
+    let mut b = bytes.to_vec();
+    let at = |rng: &mut dyn rand::RngCore, len: usize| (rng.next_u32() as usize) % len.max(1);
+    match rng.random_range(0..6) {
+        0 => {
+            for _ in 0..rng.random_range(1..50) {
+                let i = at(rng, b.len());
+                b[i] ^= 1 << rng.random_range(0..8);
+            }
+        }
+        1 => b.truncate(at(rng, b.len())),
+        2 => {
+            for _ in 0..rng.random_range(1..7) {
+                let i = at(rng, b.len().min(64));
+                b[i] = rng.random();
+            }
+        }
+        3 => {
+            let i = at(rng, b.len());
+            let junk: Vec<u8> = (0..rng.random_range(1..500)).map(|_| rng.random()).collect();
+            b.splice(i..i, junk);
+        }
+        4 => {
+            let i = at(rng, b.len());
+            let end = (i + rng.random_range(1..4096)).min(b.len());
+            b[i..end].fill(0);
+        }
+        _ => {
+            let i = at(rng, b.len());
+            let end = (i + rng.random_range(1..2000)).min(b.len());
+            let chunk = b[i..end].repeat(rng.random_range(2..5));
+            b.splice(i..i, chunk);
+        }
+    }
+    b
+}
+
+#[test]
+fn corrupted_files_of_every_format_decode_or_fail_as_bad_input_and_analyse_to_finite_frames() {
+    use rand::SeedableRng;
+    let mut seeds: Vec<(String, Vec<u8>)> = ["sine440_880_stereo.flac", "sine440_880_stereo.mp3", "sine440_880_stereo.ogg", "sine440_880_stereo.opus.ogg"]
+        .iter()
+        .map(|n| (n.to_string(), std::fs::read(data(n)).unwrap()))
+        .collect();
+    for (fmt, sr, ch) in [(WavFormat::UInt8, 8_000, 1), (WavFormat::Int16, 44_100, 2), (WavFormat::Int24, 48_000, 3), (WavFormat::Int32, 96_000, 1), (WavFormat::Float32, 22_050, 2)] {
+        seeds.push((format!("{fmt:?}.wav"), encode_wav(&sine(sr, ch, 0.4, 0.5), fmt)));
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2026);
+    let cfg = raybeat::audio::AnalyzerConfig::default();
+    let (mut all_decoded, mut all_refused) = (0, 0);
+    for (name, bytes) in &seeds {
+        let (mut decoded, mut refused) = (0, 0);
+        for case in 0..40 {
+            let b = corrupt(bytes, &mut rng);
+            match decode_bytes(b, Some(name)) {
+                Ok(a) => {
+                    decoded += 1;
+                    assert!(a.interleaved.iter().all(|v| v.is_finite()), "{name} case {case}: non-finite sample");
+                    match raybeat::audio::analyze(&a, &cfg, &mut |_| {}) {
+                        Ok(s) => assert!(s.frames.iter().all(|f| f.all_finite()), "{name} case {case}: non-finite frame"),
+                        Err(e) => assert!(e.is_bad_input(), "{name} case {case}: analysis failed with {e:?}"),
+                    }
+                }
+                Err(e) => {
+                    refused += 1;
+                    assert!(e.is_bad_input(), "{name} case {case}: {e:?}");
+                }
+            }
+        }
+        println!("{name}: {decoded} decoded, {refused} refused as bad input");
+        all_decoded += decoded;
+        all_refused += refused;
+    }
+    // both paths ran: many corruptions still decode (what is there is kept), many are refused
+    // (the 4.8 kB Vorbis fixture is one Ogg page, whose checksum fails on almost any change;
+    // Opus has no decoder here, so every case of it is refused)
+    assert!(all_decoded >= 100 && all_refused >= 100, "{all_decoded} decoded, {all_refused} refused");
+}
