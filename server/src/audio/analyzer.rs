@@ -108,8 +108,9 @@ impl AnalyzerConfig {
             return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300, memory_s > 0, 0 <= switch_margin <= 10, 0 <= double_hold <= 1"));
         }
         let h = &self.harmony;
-        if !(h.contrast.is_finite() && h.contrast >= 1.0 && h.release.is_finite() && h.release >= 1.0 && (2..=64).contains(&h.beats) && h.min_change.is_finite() && (0.0..=1.0).contains(&h.min_wins)) {
-            return Err(Error::bad_input("harmony", "needs contrast >= 1, release >= 1, 2 <= beats <= 64, finite min_change, 0 <= min_wins <= 1"));
+        let ratio_ok = |x: f32| x.is_finite() && x >= 1.0;
+        if !(ratio_ok(h.contrast) && ratio_ok(h.release) && ratio_ok(h.long_contrast) && (2..=64).contains(&h.beats) && (h.beats..=64).contains(&h.long_beats) && h.min_change.is_finite() && (0.0..=1.0).contains(&h.min_wins)) {
+            return Err(Error::bad_input("harmony", "needs contrast, release and long_contrast >= 1, 2 <= beats <= long_beats <= 64, finite min_change, 0 <= min_wins <= 1"));
         }
         for l in &self.lfos {
             if !(l.period_bars.is_finite() && l.period_bars > 0.0 && l.min.is_finite() && l.max.is_finite()) {

@@ -46,6 +46,13 @@ pub struct HarmonyConfig {
     pub release: f32,
     /// How many beats of the undoubled tempo (back from the last beat) are compared.
     pub beats: usize,
+    /// A longer comparison, over `long_beats` beats, halves at the lower `long_contrast`: a
+    /// small difference that persists over many beats is evidence, where the click track's
+    /// differences cancel (its grids sample the chroma hops in a cycle: contrast up to 1.32
+    /// over 12 beats, at most 1.05 over 24). Once halved, the release is judged on the
+    /// longest comparison the history allows.
+    pub long_beats: usize,
+    pub long_contrast: f32,
     /// Below this mean change on both grids there is no harmonic evidence (silence, drums).
     pub min_change: f32,
     /// To start halving, the grid with more change must also have the larger change at this
@@ -56,7 +63,7 @@ pub struct HarmonyConfig {
 
 impl Default for HarmonyConfig {
     fn default() -> Self {
-        HarmonyConfig { enabled: true, contrast: 1.3, release: 1.05, beats: 12, min_change: 0.02, min_wins: 0.75 }
+        HarmonyConfig { enabled: true, contrast: 1.3, release: 1.05, beats: 12, long_beats: 24, long_contrast: 1.15, min_change: 0.02, min_wins: 0.75 }
     }
 }
 
@@ -149,7 +156,7 @@ impl HarmonicCue {
             })
             .collect();
         let lag = ((LAG_S * sr / frame_samples).round() as usize).max(1);
-        let keep = (((cfg.beats as f64 + 1.0) * max_period_s + 1.0) * sr / frame_samples).ceil() as usize;
+        let keep = (((cfg.beats.max(cfg.long_beats) as f64 + 1.0) * max_period_s + 1.0) * sr / frame_samples).ceil() as usize;
         let fs = frame_samples as usize;
         // the hop (a power of two near 5.8 ms) is far longer than the factor (a power of two
         // of at most sr / 5000 samples), so it is a multiple of it at every rate accepted
@@ -328,36 +335,77 @@ impl HarmonicCue {
             self.halved = false;
             return keep;
         };
+        let (short, long) = (self.cfg.beats, self.cfg.long_beats.max(self.cfg.beats));
         // the oldest frame read below is the first one of the oldest grid position
-        self.compute_from(self.first_frame(last_beat - self.cfg.beats as f64 * p));
-        let (mut on, mut off) = (0.0f64, 0.0f64);
-        let (mut on_wins, mut off_wins) = (0usize, 0usize);
-        for k in 1..=self.cfg.beats {
+        self.compute_from(self.first_frame(last_beat - long as f64 * p));
+        let mut sums = Sums::default();
+        let mut short_sums = None;
+        for k in 1..=long {
             let t = last_beat - k as f64 * p;
             match (self.at(t), self.at(t + 0.5 * p)) {
-                (Some(a), Some(b)) => {
-                    on += a as f64;
-                    off += b as f64;
-                    on_wins += usize::from(a > b);
-                    off_wins += usize::from(b > a);
-                }
-                _ => return Verdict { halve: self.halved, off_phase: false },
+                (Some(a), Some(b)) => sums.add(a, b),
+                // not enough history for the short comparison: no new verdict yet
+                _ if k <= short => return Verdict { halve: self.halved, off_phase: false },
+                // enough for the short one only
+                _ => break,
+            }
+            if k == short {
+                short_sums = Some(sums);
             }
         }
-        let n = self.cfg.beats.max(1) as f64;
-        let (on, off) = (on / n, off / n);
-        if on.max(off) < self.cfg.min_change as f64 {
+        let short_sums = short_sums.expect("the loop reaches the short comparison or returns");
+        let long_sums = (sums.n == long).then_some(sums);
+        // the release and the phase come from the longest comparison available
+        let widest = long_sums.unwrap_or(short_sums);
+        if widest.on.max(widest.off) < self.cfg.min_change as f64 * widest.n as f64 {
             self.halved = false;
             return keep;
         }
-        let contrast = on.max(off) / on.min(off).max(1e-9);
-        let need = if self.halved { self.cfg.release } else { self.cfg.contrast } as f64;
-        // the grid with the larger mean must also win most beat-by-beat comparisons: a few
-        // large changes (a click's noise, one fill) can lift a mean, not a majority
-        let wins = if on >= off { on_wins } else { off_wins } as f64 / n;
-        let consistent = self.halved || wins >= self.cfg.min_wins as f64;
-        self.halved = contrast >= need && consistent;
-        Verdict { halve: self.halved, off_phase: self.halved && off > on }
+        self.halved = decide(&self.cfg, self.halved, &short_sums, long_sums.as_ref());
+        Verdict { halve: self.halved, off_phase: self.halved && widest.off > widest.on }
+    }
+}
+
+/// Whether the tempo is (or stays) halved, from the short comparison and, when the history
+/// holds it, the long one. Halving needs either comparison to pass its contrast with the
+/// grid of the larger mean also winning `min_wins` of the beats (a few large changes, a
+/// click's noise or one fill, can lift a mean, not a majority); staying halved needs only
+/// the release contrast, on the longest comparison available.
+fn decide(cfg: &HarmonyConfig, halved: bool, short: &Sums, long: Option<&Sums>) -> bool {
+    if halved {
+        return long.unwrap_or(short).contrast() >= cfg.release as f64;
+    }
+    let passes = |s: &Sums, need: f32| s.contrast() >= need as f64 && s.wins() >= cfg.min_wins as f64;
+    passes(short, cfg.contrast) || long.is_some_and(|l| passes(l, cfg.long_contrast))
+}
+
+/// Running sums of the change on the two half-beat grids over the beats compared so far.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sums {
+    on: f64,
+    off: f64,
+    on_wins: usize,
+    off_wins: usize,
+    n: usize,
+}
+
+impl Sums {
+    fn add(&mut self, a: f32, b: f32) {
+        self.on += a as f64;
+        self.off += b as f64;
+        self.on_wins += usize::from(a > b);
+        self.off_wins += usize::from(b > a);
+        self.n += 1;
+    }
+
+    /// The larger grid mean over the smaller.
+    fn contrast(&self) -> f64 {
+        self.on.max(self.off) / self.on.min(self.off).max(1e-9)
+    }
+
+    /// The share of the beats at which the grid with the larger mean had the larger change.
+    fn wins(&self) -> f64 {
+        (if self.on >= self.off { self.on_wins } else { self.off_wins }) as f64 / self.n.max(1) as f64
     }
 }
 
@@ -407,6 +455,36 @@ mod tests {
         assert_eq!(cue2.judge(on_grid - 0.3, Some(0.6)), Verdict { halve: true, off_phase: true });
         // not doubled: nothing to judge
         assert!(!cue.judge(on_grid, None).halve);
+    }
+
+    /// Sums over `n` beats with contrast `ratio`, the on grid larger at `wins` of them (and
+    /// no change on either grid at the others, so they neither win nor move the ratio).
+    fn sums(n: usize, ratio: f32, wins: usize) -> Sums {
+        let mut s = Sums::default();
+        for k in 0..n {
+            if k < wins { s.add(0.2 * ratio, 0.2) } else { s.add(0.0, 0.0) }
+        }
+        assert!((s.contrast() - ratio as f64).abs() < 1e-5 && s.n == n);
+        s
+    }
+
+    #[test]
+    fn a_small_contrast_halves_only_when_it_persists_over_the_long_comparison() {
+        let cfg = HarmonyConfig::default();
+        assert_eq!((cfg.beats, cfg.long_beats, cfg.contrast, cfg.long_contrast), (12, 24, 1.3, 1.15));
+        let short = sums(12, 1.2, 10);
+        // 1.2 over 12 beats is below the short contrast: no verdict until the long history exists
+        assert!(!decide(&cfg, false, &short, None));
+        // ... and over 24 beats it passes the long one, with a clear majority
+        assert!(decide(&cfg, false, &short, Some(&sums(24, 1.2, 20))));
+        // a long contrast without a majority does not
+        assert!(!decide(&cfg, false, &short, Some(&sums(24, 1.2, 14))));
+        // a large contrast over the short comparison halves at once
+        assert!(decide(&cfg, false, &sums(12, 1.4, 10), None));
+        // once halved, the long comparison decides the release
+        assert!(decide(&cfg, true, &sums(12, 1.01, 6), Some(&sums(24, 1.06, 13))));
+        assert!(!decide(&cfg, true, &sums(12, 1.2, 10), Some(&sums(24, 1.04, 13))));
+        assert!(decide(&cfg, true, &sums(12, 1.06, 7), None));
     }
 
     #[test]
