@@ -188,33 +188,33 @@ fn float_wav_with_nan_and_inf_samples_is_sanitised() {
 /// inserted, a stretch zeroed or repeated (what a broken download or a bad disk produces).
 fn corrupt(bytes: &[u8], rng: &mut impl rand::Rng) -> Vec<u8> {
     let mut b = bytes.to_vec();
-    let at = |rng: &mut dyn rand::RngCore, len: usize| (rng.next_u32() as usize) % len.max(1);
+    // every seed file is non-empty, so each position range below is too
     match rng.random_range(0..6) {
         0 => {
             for _ in 0..rng.random_range(1..50) {
-                let i = at(rng, b.len());
+                let i = rng.random_range(0..b.len());
                 b[i] ^= 1 << rng.random_range(0..8);
             }
         }
-        1 => b.truncate(at(rng, b.len())),
+        1 => b.truncate(rng.random_range(0..b.len())),
         2 => {
             for _ in 0..rng.random_range(1..7) {
-                let i = at(rng, b.len().min(64));
+                let i = rng.random_range(0..b.len().min(64));
                 b[i] = rng.random();
             }
         }
         3 => {
-            let i = at(rng, b.len());
+            let i = rng.random_range(0..b.len());
             let junk: Vec<u8> = (0..rng.random_range(1..500)).map(|_| rng.random()).collect();
             b.splice(i..i, junk);
         }
         4 => {
-            let i = at(rng, b.len());
+            let i = rng.random_range(0..b.len());
             let end = (i + rng.random_range(1..4096)).min(b.len());
             b[i..end].fill(0);
         }
         _ => {
-            let i = at(rng, b.len());
+            let i = rng.random_range(0..b.len());
             let end = (i + rng.random_range(1..2000)).min(b.len());
             let chunk = b[i..end].repeat(rng.random_range(2..5));
             b.splice(i..i, chunk);

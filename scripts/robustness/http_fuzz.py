@@ -19,8 +19,9 @@ for _ in range(100):
         requests.get(U + "/api/health", timeout=1); break
     except requests.ConnectionError:
         time.sleep(0.1)
-scenes = [s["name"] for s in requests.get(U + "/api/scenes").json()["scenes"]]
-pnames = [p["name"] for s in requests.get(U + "/api/scenes").json()["scenes"] for p in s["params"]]
+catalog = requests.get(U + "/api/scenes").json()["scenes"]
+scenes = [s["name"] for s in catalog]
+pnames = [p["name"] for s in catalog for p in s["params"]]
 def rv(depth=0):
     c = random.randrange(10 if depth < 3 else 6)
     return [lambda: random.choice([0, -1, 1e308, -1e308, 1e-45, 3.5, 2**63, -2**64]), lambda: random.choice(["", "x"*10000, "NaN", "Infinity", "menger", "\u0000", "é"]),
