@@ -1,6 +1,6 @@
 //! Onsets: clicks are found within one onset hop of their true time at every sample rate,
 //! exactly once each; the times do not depend on the frame rate; the causal latency is
-//! within the documented bound.
+//! within the documented bound; whitening finds soft notes between loud clicks.
 
 mod audio_support;
 
@@ -87,4 +87,62 @@ fn demo_song_onsets_score_above_0_9() {
     let p = onset_f(&d.onsets, &s.onsets);
     println!("demo onsets: {p:?}");
     assert!(p.f_measure > 0.9, "{p:?}");
+}
+
+/// Soft pitched notes (harmonics 1-5 of 200-800 Hz, 5 ms attack, 0.12 s decay) at `amp`,
+/// each 110-190 ms after one of the loud (0.5) clicks of [`click_times`]. Returns the audio,
+/// the note times and all true onset times.
+fn soft_notes_between_loud_clicks(sr: u32, amp: f32) -> (raybeat::audio::DecodedAudio, Vec<f64>, Vec<f64>) {
+    let clicks_at = click_times();
+    let secs = clicks_at.last().unwrap() + 1.0;
+    let mut audio = clicks(sr, secs, &clicks_at, 0.5);
+    let mut notes = Vec::new();
+    for (i, w) in clicks_at.windows(2).enumerate() {
+        let t = w[0] + 0.11 + 0.02 * (i % 5) as f64;
+        if w[1] - t < 0.1 {
+            continue;
+        }
+        notes.push(t);
+        let f0 = 200.0 * 2f64.powf((i * 7 % 24) as f64 / 12.0);
+        let start = (t * sr as f64).round() as usize;
+        for (j, x) in audio.interleaved[start..].iter_mut().take((0.5 * sr as f64) as usize).enumerate() {
+            let s = j as f64 / sr as f64;
+            let env = (s / 0.005).min(1.0) * (-s / 0.12).exp();
+            let tone: f64 = (1..=5).map(|h| (std::f64::consts::TAU * f0 * h as f64 * s).sin() / h as f64).sum();
+            *x += amp * (env * tone) as f32;
+        }
+    }
+    let mut truth = clicks_at;
+    truth.extend(&notes);
+    truth.sort_by(f64::total_cmp);
+    (audio, notes, truth)
+}
+
+/// Whitening (`onset.whiten_s`) lets notes 34-38 dB below the clicks rise as far as the
+/// clicks do in their own bins; the plain log flux loses them in the mean over all bins.
+/// Louder notes are found either way, with no false onsets.
+#[test]
+fn whitening_finds_soft_notes_between_loud_clicks() {
+    let run = |amp: f32, whiten_s: f32| {
+        let (audio, notes, truth) = soft_notes_between_loud_clicks(44_100, amp);
+        let mut cfg = AnalyzerConfig::default();
+        cfg.onset.whiten_s = whiten_s;
+        let s = analyze(&audio, &cfg, &mut |_| {}).unwrap();
+        let found = notes.iter().filter(|t| s.onsets.iter().any(|o| (o - *t).abs() < 0.025)).count();
+        (found, notes.len(), onset_f(&truth, &s.onsets).precision)
+    };
+    for amp in [0.1f32, 0.03, 0.01, 0.006] {
+        let (white, plain) = (run(amp, 3.0), run(amp, 0.0));
+        println!("notes at {amp} (clicks 0.5): whitened finds {} of {} (precision {:.3}), plain {} (precision {:.3})", white.0, white.1, white.2, plain.0, plain.2);
+        assert_eq!(white.2, 1.0, "whitened: false onsets at {amp}");
+        let share = white.0 as f64 / white.1 as f64;
+        if amp >= 0.03 {
+            assert!(share >= 0.9, "whitened, notes at {amp}: {share}");
+        } else {
+            assert!(share >= 0.6, "whitened, notes at {amp}: {share}");
+        }
+        if amp == 0.006 {
+            assert!(plain.0 * 4 < white.0, "plain finds {} of the notes at {amp}, whitened {}", plain.0, white.0);
+        }
+    }
 }

@@ -103,6 +103,10 @@ impl AnalyzerConfig {
         if !(g.is_finite() && g > 0.0 && g <= 1e9) {
             return Err(Error::bad_input("onset.log_gain", format!("{g} is outside (0, 1e9]")));
         }
+        let (ws, wf, wg) = (self.onset.whiten_s, self.onset.whiten_floor, self.onset.whiten_gain);
+        if !(ws.is_finite() && (0.0..=3600.0).contains(&ws) && wf.is_finite() && wf > 0.0 && wg.is_finite() && wg > 0.0 && wg <= 1e9) {
+            return Err(Error::bad_input("onset.whiten_*", format!("whiten_s {ws}, whiten_floor {wf}, whiten_gain {wg}: need 0 <= whiten_s <= 3600, whiten_floor > 0, 0 < whiten_gain <= 1e9")));
+        }
         let t = &self.tempo;
         if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0 && (0.0..=10.0).contains(&t.switch_margin) && (0.0..=1.0).contains(&t.double_hold)) {
             return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300, memory_s > 0, 0 <= switch_margin <= 10, 0 <= double_hold <= 1"));

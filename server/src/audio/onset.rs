@@ -1,5 +1,6 @@
-//! Causal onset detection: spectral flux on log magnitudes, half-wave rectified, against an
-//! adaptive threshold (a multiple of the median of the recent flux plus a floor).
+//! Causal onset detection: spectral flux on adaptively whitened log magnitudes, half-wave
+//! rectified, against an adaptive threshold (a multiple of the median of the recent flux plus
+//! a floor).
 //!
 //! The detector runs on its own short hop (about 5.8 ms at 44.1 kHz, see [`onset_hop`]),
 //! independent of the frame rate, so onset times are precise even at 30 fps. A peak at hop
@@ -15,7 +16,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct OnsetConfig {
-    /// Gain inside the log compression `ln(1 + gain * |X|)` (0 < gain <= 1e9).
+    /// Gain inside the log compression `ln(1 + gain * |X|)` of the flux the tempo and beat
+    /// trackers read (0 < gain <= 1e9).
     pub log_gain: f32,
     /// Threshold = `floor + ratio * median(flux over the last median_window_s)`.
     pub threshold_ratio: f32,
@@ -28,6 +30,18 @@ pub struct OnsetConfig {
     /// Frequency range of the bins that vote (Hz).
     pub lo_hz: f32,
     pub hi_hz: f32,
+    /// Adaptive whitening of the flux the peak picker reads (Stowell & Plumbley 2007): each
+    /// bin's magnitude is divided by a memory of its own recent peak, which falls by 60 dB in
+    /// `whiten_s` seconds (0 turns whitening off: the picker then reads the trackers' flux)
+    /// and never below `whiten_floor` (the level below which a bin counts as silent), then
+    /// compressed by `ln(1 + whiten_gain * x)`. A soft note in a bin that has been quiet then
+    /// rises as far as a loud one. The trackers keep the plain flux: they need the accents
+    /// (a kick louder than a hi-hat) that whitening evens out. The whitened spectrum pools
+    /// adjacent bins in pairs (the larger of the two: 86 Hz at 44.1 kHz), which halves its
+    /// cost; on the dev songs it picks as well as every bin (onset F 0.975 against 0.973).
+    pub whiten_s: f32,
+    pub whiten_floor: f32,
+    pub whiten_gain: f32,
 }
 
 impl Default for OnsetConfig {
@@ -41,6 +55,9 @@ impl Default for OnsetConfig {
             min_interval_s: 0.05,
             lo_hz: 30.0,
             hi_hz: 16_000.0,
+            whiten_s: 3.0,
+            whiten_floor: 1e-4,
+            whiten_gain: 10.0,
         }
     }
 }
@@ -66,10 +83,101 @@ pub struct Onset {
 pub struct FluxStep {
     /// Raw flux of this hop (the onset-strength signal the tempo tracker reads).
     pub flux: f32,
-    /// Flux above the adaptive threshold, >= 0.
+    /// The peak picker's flux (whitened, see [`OnsetConfig::whiten_s`]) above its adaptive
+    /// threshold, >= 0.
     pub above: f32,
     /// An onset confirmed at this hop (its peak was the previous hop).
     pub onset: Option<Onset>,
+}
+
+/// Spectral flux of one log-compressed spectrum: the mean rectified rise of `ln(1 + gain·x)`
+/// over the spectrum two hops back, max-filtered over 3 bins.
+struct LogFlux {
+    gain: f32,
+    /// Log spectra of the last two hops (ring of 2), the reference is the older one.
+    prev: [Vec<f32>; 2],
+    cur: Vec<f32>,
+    /// Per bin: the rectified rise of this hop over the reference (scratch).
+    rise: Vec<f32>,
+}
+
+impl LogFlux {
+    fn new(bins: usize, gain: f32) -> Self {
+        LogFlux { gain, prev: [vec![0.0; bins], vec![0.0; bins]], cur: vec![0.0; bins], rise: vec![0.0; bins] }
+    }
+
+    /// Flux of `mags` (one value per voting bin, >= 0); `slot` (the hop count mod 2) names
+    /// the stored spectrum two hops back, which this one then replaces.
+    fn step(&mut self, mags: &[f32], slot: usize) -> f32 {
+        let gain = self.gain;
+        // the argument is >= 1 (gain > 0 is validated): in fast_ln's range
+        for (c, &m) in self.cur.iter_mut().zip(mags) {
+            *c = fast_ln::ln(1.0 + gain * m);
+        }
+        // Difference against the spectrum two hops back, max-filtered over 3 bins (as in
+        // SuperFlux): noise and vibrato wiggle from hop to hop and bin to bin, so they no
+        // longer read as rises, while a real attack still rises in every bin.
+        let reference = &self.prev[slot];
+        let n = self.cur.len();
+        // rise[k] = max(cur[k] - max(ref[k-1..=k+1]), 0), edges clamped. Both spectra are
+        // logs of values >= 1 (finite, >= 0), so a plain comparison gives f32::max's value
+        // and the loop vectorises.
+        let mx = |a: f32, b: f32| if a > b { a } else { b };
+        let rise = |cur: f32, l: f32, c: f32, r: f32| {
+            let d = cur - mx(mx(c, l), r);
+            if d > 0.0 { d } else { 0.0 }
+        };
+        let cur = &self.cur;
+        if n == 1 {
+            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[0]);
+        } else if n > 1 {
+            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[1]);
+            let inner = self.rise[1..n - 1].iter_mut().zip(&cur[1..n - 1]);
+            let refs = reference[..n - 2].iter().zip(&reference[1..n - 1]).zip(&reference[2..]);
+            for ((o, &c), ((&l, &m), &r)) in inner.zip(refs) {
+                *o = rise(c, l, m, r);
+            }
+            self.rise[n - 1] = rise(cur[n - 1], reference[n - 2], reference[n - 1], reference[n - 1]);
+        }
+        // summed in eight lanes (an in-order sum of ~370 values was one long dependency chain)
+        let flux = super::lanes::sum(&self.rise) / n as f32;
+        self.prev[slot].copy_from_slice(&self.cur);
+        if flux.is_finite() { flux } else { 0.0 }
+    }
+}
+
+/// Adaptive whitening: each pair of bins over a memory of its own recent peak.
+struct Whitening {
+    /// Per-hop factor of the peak memory.
+    decay: f32,
+    floor: f32,
+    peaks: Vec<f32>,
+    /// This hop's whitened magnitudes, one per pair of voting bins, in [0, 1].
+    white: Vec<f32>,
+    flux: LogFlux,
+}
+
+impl Whitening {
+    fn apply(&mut self, mags: &[f32]) {
+        let (d, fl) = (self.decay, self.floor);
+        // the larger of each pair (an odd last bin stands alone); a plain comparison, so the
+        // loop vectorises (magnitudes are finite and >= 0)
+        let pairs = mags.chunks_exact(2);
+        if let (Some(w), [last]) = (self.white.last_mut(), pairs.remainder()) {
+            *w = *last;
+        }
+        for (w, m) in self.white.iter_mut().zip(pairs) {
+            *w = if m[1] > m[0] { m[1] } else { m[0] };
+        }
+        // peak = max(|X|, floor, decay * peak): the floor (> 0, validated) keeps the quotient
+        // finite and in [0, 1]
+        for (w, p) in self.white.iter_mut().zip(self.peaks.iter_mut()) {
+            let m = *w;
+            let peak = m.max(fl).max(d * *p);
+            *p = peak;
+            *w = m / peak;
+        }
+    }
 }
 
 pub struct OnsetDetector {
@@ -79,12 +187,11 @@ pub struct OnsetDetector {
     sample_rate: u32,
     /// First bin of the flux (each bin from here on is one value of the log spectrum).
     lo_bin: usize,
-    /// Log spectra of the last two hops (ring of 2), the reference is the older one.
-    prev_log: [Vec<f32>; 2],
-    cur_log: Vec<f32>,
-    /// Per bin: the rectified rise of this hop over the reference (scratch).
-    rise: Vec<f32>,
-    /// Ring of recent flux values for the median.
+    /// The flux of the plain log spectrum (the trackers' onset strength).
+    accent: LogFlux,
+    /// The whitened flux the peak picker reads, when `whiten_s` > 0.
+    whitening: Option<Whitening>,
+    /// Ring of recent picking-flux values for the median.
     recent: Vec<f32>,
     recent_pos: usize,
     /// The same values kept sorted (by `total_cmp`): one value leaves and one enters per
@@ -115,9 +222,15 @@ impl OnsetDetector {
             spectrum: Spectrum::new(win),
             hop,
             sample_rate,
-            prev_log: [vec![0.0; bins], vec![0.0; bins]],
-            cur_log: vec![0.0; bins],
-            rise: vec![0.0; bins],
+            accent: LogFlux::new(bins, cfg.log_gain),
+            whitening: (cfg.whiten_s > 0.0).then(|| Whitening {
+                // 60 dB (a factor 1e-3) in whiten_s
+                decay: 10f32.powf(-3.0 * hop as f32 / sample_rate as f32 / cfg.whiten_s),
+                floor: cfg.whiten_floor,
+                peaks: vec![0.0; bins.div_ceil(2)],
+                white: vec![0.0; bins.div_ceil(2)],
+                flux: LogFlux::new(bins.div_ceil(2), cfg.whiten_gain),
+            }),
             lo_bin: lo,
             recent: vec![0.0; med_len],
             recent_pos: 0,
@@ -154,9 +267,10 @@ impl OnsetDetector {
         self.time_offset_s + self.hop as f64 / self.sample_rate as f64
     }
 
-    /// Log-compressed spectrum of the last processed hop (one value per voting bin).
+    /// Log-compressed (not whitened) spectrum of the last processed hop (one value per
+    /// voting bin).
     pub fn log_spectrum(&self) -> &[f32] {
-        &self.cur_log
+        &self.accent.cur
     }
 
     /// Replaces one occurrence of `old` in the sorted `v` by `new`, keeping it sorted: the
@@ -178,55 +292,26 @@ impl OnsetDetector {
     /// `newer` (the two halves of a ring buffer), and ends at `end_time` seconds (the time of
     /// its last sample + 1).
     pub fn process(&mut self, older: &[f32], newer: &[f32], end_time: f64) -> FluxStep {
-        let gain = self.cfg.log_gain;
-        let mags = self.spectrum.compute_from(older, newer);
-        // the argument is >= 1 (gain > 0 is validated): in fast_ln's range
-        for (c, &m) in self.cur_log.iter_mut().zip(&mags[self.lo_bin..]) {
-            *c = fast_ln::ln(1.0 + gain * m);
-        }
-        // Difference against the spectrum two hops back, max-filtered over 3 bins (as in
-        // SuperFlux): noise and vibrato wiggle from hop to hop and bin to bin, so they no
-        // longer read as rises, while a real attack still rises in every bin.
-        let reference = &self.prev_log[(self.hops % 2) as usize];
-        let n = self.cur_log.len();
-        // rise[k] = max(cur[k] - max(ref[k-1..=k+1]), 0), edges clamped. Both spectra are
-        // logs of values >= 1 (finite, >= 0), so a plain comparison gives f32::max's value
-        // and the loop vectorises.
-        let mx = |a: f32, b: f32| if a > b { a } else { b };
-        let rise = |cur: f32, l: f32, c: f32, r: f32| {
-            let d = cur - mx(mx(c, l), r);
-            if d > 0.0 { d } else { 0.0 }
-        };
-        let cur = &self.cur_log;
-        if n == 1 {
-            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[0]);
-        } else if n > 1 {
-            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[1]);
-            let inner = self.rise[1..n - 1].iter_mut().zip(&cur[1..n - 1]);
-            let refs = reference[..n - 2].iter().zip(&reference[1..n - 1]).zip(&reference[2..]);
-            for ((o, &c), ((&l, &m), &r)) in inner.zip(refs) {
-                *o = rise(c, l, m, r);
-            }
-            self.rise[n - 1] = rise(cur[n - 1], reference[n - 2], reference[n - 1], reference[n - 1]);
-        }
-        // summed in eight lanes (an in-order sum of ~370 values was one long dependency chain)
-        let mut flux = super::lanes::sum(&self.rise);
-        // The current spectrum replaces the older of the two stored ones.
         let slot = (self.hops % 2) as usize;
-        self.prev_log[slot].copy_from_slice(&self.cur_log);
-        flux /= n as f32;
-        if !flux.is_finite() {
-            flux = 0.0;
-        }
-        // Adaptive threshold from the median of the recent flux (this hop included).
-        let leaving = std::mem::replace(&mut self.recent[self.recent_pos], flux);
+        let mags = &self.spectrum.compute_from(older, newer)[self.lo_bin..];
+        let flux = self.accent.step(mags, slot);
+        // The peak picker reads the whitened flux where whitening is on, the plain one else.
+        let pick = match &mut self.whitening {
+            Some(w) => {
+                w.apply(mags);
+                w.flux.step(&w.white, slot)
+            }
+            None => flux,
+        };
+        // Adaptive threshold from the median of the recent picking flux (this hop included).
+        let leaving = std::mem::replace(&mut self.recent[self.recent_pos], pick);
         self.recent_pos = (self.recent_pos + 1) % self.recent.len();
-        Self::replace_sorted(&mut self.sorted, leaving, flux);
+        Self::replace_sorted(&mut self.sorted, leaving, pick);
         let median = &self.sorted[self.sorted.len() / 2];
         // Moving average of the last ~100 ms (before this hop): right after a strong onset it
         // stays high, so the ragged decay of a noisy hit cannot fire a second onset.
         let avg = self.short.iter().sum::<f32>() / self.short.len() as f32;
-        self.short[self.short_pos] = flux;
+        self.short[self.short_pos] = pick;
         self.short_pos = (self.short_pos + 1) % self.short.len();
         let thr = self.cfg.threshold_floor + (self.cfg.threshold_ratio * *median).max(self.cfg.average_ratio * avg);
 
@@ -235,7 +320,7 @@ impl OnsetDetector {
         let before = self.flux_hist[..4].iter().cloned().fold(0.0f32, f32::max);
         let hop_s = self.hop as f64 / self.sample_rate as f64;
         let mut onset = None;
-        if self.hops >= 2 && f1 > before && f1 >= flux && f1 > self.thr_prev {
+        if self.hops >= 2 && f1 > before && f1 >= pick && f1 > self.thr_prev {
             let t = end_time - hop_s - self.time_offset_s;
             if t - self.last_onset >= self.cfg.min_interval_s as f64 {
                 self.last_onset = t;
@@ -243,10 +328,10 @@ impl OnsetDetector {
             }
         }
         self.flux_hist.rotate_left(1);
-        self.flux_hist[4] = flux;
+        self.flux_hist[4] = pick;
         self.thr_prev = thr;
         self.hops += 1;
-        FluxStep { flux, above: (flux - thr).max(0.0), onset }
+        FluxStep { flux, above: (pick - thr).max(0.0), onset }
     }
 }
 
