@@ -126,13 +126,15 @@ fn bad_settings_are_refused_naming_the_setting() {
         AnalyzerConfig { tempo: TempoConfig { switch_margin: f32::NAN, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { tempo: TempoConfig { double_hold: -0.1, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { onset: OnsetConfig { log_gain: 0.0, ..Default::default() }, ..Default::default() },
+        AnalyzerConfig { onset: OnsetConfig { hops_per_window: 3, ..Default::default() }, ..Default::default() },
+        AnalyzerConfig { onset: OnsetConfig { hops_per_window: 32, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { onset: OnsetConfig { whiten_s: -1.0, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { onset: OnsetConfig { whiten_floor: 0.0, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { onset: OnsetConfig { whiten_gain: f32::INFINITY, ..Default::default() }, ..Default::default() },
     ];
     for cfg in bad {
         match Analyzer::new(44_100, 2, cfg.clone()) {
-            Err(Error::BadInput { what, .. }) => assert!(["fps", "fft_size", "lock_bpm", "harmony", "tempo", "onset.log_gain", "onset.whiten_*"].contains(&what.as_str()), "{what}"),
+            Err(Error::BadInput { what, .. }) => assert!(["fps", "fft_size", "lock_bpm", "harmony", "tempo", "onset.log_gain", "onset.hops_per_window", "onset.whiten_*"].contains(&what.as_str()), "{what}"),
             Err(e) => panic!("{cfg:?}: wrong error {e:?}"),
             Ok(_) => panic!("{cfg:?} accepted"),
         }

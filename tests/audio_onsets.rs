@@ -5,7 +5,7 @@
 mod audio_support;
 
 use audio_support::clicks;
-use raybeat::audio::onset::onset_hop;
+use raybeat::audio::onset::{onset_hop, OnsetConfig};
 use raybeat::audio::score::onset_f;
 use raybeat::audio::{analyze, demo_song, Analyzer, AnalyzerConfig};
 
@@ -27,7 +27,7 @@ fn clicks_give_one_onset_each_within_one_hop_at_every_sample_rate() {
     for sr in [8_000u32, 22_050, 44_100, 48_000, 96_000] {
         let secs = truth.last().unwrap() + 1.0;
         let s = analyze(&clicks(sr, secs, &truth, 0.5), &AnalyzerConfig::default(), &mut |_| {}).unwrap();
-        let hop_s = onset_hop(sr) as f64 / sr as f64;
+        let hop_s = onset_hop(sr, OnsetConfig::default().hops_per_window) as f64 / sr as f64;
         let errs: Vec<f64> = s.onsets.iter().zip(&truth).map(|(o, t)| o - t).collect();
         println!("{sr} Hz: {} onsets, mean error {:.2} ms", s.onsets.len(), errs.iter().sum::<f64>() / errs.len().max(1) as f64 * 1e3);
         assert_eq!(s.onsets.len(), truth.len(), "{sr} Hz: {:?}", s.onsets);
@@ -90,15 +90,16 @@ fn demo_song_onsets_score_above_0_9() {
 }
 
 /// Soft pitched notes (harmonics 1-5 of 200-800 Hz, 5 ms attack, 0.12 s decay) at `amp`,
-/// each 110-190 ms after one of the loud (0.5) clicks of [`click_times`]. Returns the audio,
-/// the note times and all true onset times.
+/// each 130-210 ms after one of the loud (0.5) clicks of [`click_times`] (at 110 ms the
+/// moving-average threshold still holds the click: docs/analysis.md, "Adaptive whitening").
+/// Returns the audio, the note times and all true onset times.
 fn soft_notes_between_loud_clicks(sr: u32, amp: f32) -> (raybeat::audio::DecodedAudio, Vec<f64>, Vec<f64>) {
     let clicks_at = click_times();
     let secs = clicks_at.last().unwrap() + 1.0;
     let mut audio = clicks(sr, secs, &clicks_at, 0.5);
     let mut notes = Vec::new();
     for (i, w) in clicks_at.windows(2).enumerate() {
-        let t = w[0] + 0.11 + 0.02 * (i % 5) as f64;
+        let t = w[0] + 0.13 + 0.02 * (i % 5) as f64;
         if w[1] - t < 0.1 {
             continue;
         }

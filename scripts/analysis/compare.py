@@ -60,6 +60,7 @@ def main():
     ap.add_argument("--raybeat", default=str(ROOT / "target/release/raybeat"))
     ap.add_argument("--write", help="markdown file whose table block is replaced")
     ap.add_argument("--no-librosa", action="store_true")
+    ap.add_argument("--config", help="analyzer settings file passed to `raybeat analyze --config`")
     args = ap.parse_args()
     subprocess.run(["bash", str(ROOT / "scripts/analysis/render_songs.sh")], check=True)
 
@@ -73,7 +74,7 @@ def main():
     rows, scorer_diffs = [], []
     errs = {}  # (tool, "onset"|"beat") -> signed timing errors over all songs
     for name, wav, mid in cases:
-        cmd = [args.raybeat, "analyze", str(wav), "--json"]
+        cmd = [args.raybeat, "analyze", str(wav), "--json"] + (["--config", args.config] if args.config else [])
         if mid:
             cmd += ["--truth-midi", str(mid)]
         out, _ = run(cmd)

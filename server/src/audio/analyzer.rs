@@ -103,6 +103,10 @@ impl AnalyzerConfig {
         if !(g.is_finite() && g > 0.0 && g <= 1e9) {
             return Err(Error::bad_input("onset.log_gain", format!("{g} is outside (0, 1e9]")));
         }
+        let hw = self.onset.hops_per_window;
+        if !(hw.is_power_of_two() && hw <= 16) {
+            return Err(Error::bad_input("onset.hops_per_window", format!("{hw} is not a power of two in 1-16")));
+        }
         let (ws, wf, wg) = (self.onset.whiten_s, self.onset.whiten_floor, self.onset.whiten_gain);
         if !(ws.is_finite() && (0.0..=3600.0).contains(&ws) && wf.is_finite() && wf > 0.0 && wg.is_finite() && wg > 0.0 && wg <= 1e9) {
             return Err(Error::bad_input("onset.whiten_*", format!("whiten_s {ws}, whiten_floor {wf}, whiten_gain {wg}: need 0 <= whiten_s <= 3600, whiten_floor > 0, 0 < whiten_gain <= 1e9")));

@@ -27,8 +27,9 @@ pub struct BeatConfig {
     /// keeps a syncopated passage from flipping the beat back and forth. 0 = no inertia.
     pub continuity: f32,
     pub continuity_width: f32,
-    /// The phase profile is recomputed every this many onset hops (8: ~46 ms at 44.1 kHz,
-    /// six or more refreshes per beat up to 200 BPM; 4 gave the same scores on the ten songs).
+    /// The phase profile is recomputed every this many onset hops (8: ~46 ms at 44.1 kHz with
+    /// the default 5.8 ms hop, six or more refreshes per beat up to 200 BPM; 4 gave the same
+    /// scores on the ten songs, at the 5.8 ms and at the 11.6 ms hop).
     pub anchor_every_hops: u32,
 }
 

@@ -1,5 +1,5 @@
 //! A natural logarithm for the onset detector's log spectrum (`ln(1 + gain |X|)` on every
-//! voting bin of every 5.8 ms hop, ~370 values): libm's `logf` is a call per value and was
+//! voting bin of every onset hop, ~370 values): libm's `logf` is a call per value and was
 //! the largest single item of the analysis profile. This one is branch-free arithmetic on
 //! the float's bits, so a loop over a slice of it vectorises.
 //!

@@ -158,8 +158,9 @@ impl HarmonicCue {
         let lag = ((LAG_S * sr / frame_samples).round() as usize).max(1);
         let keep = (((cfg.beats.max(cfg.long_beats) as f64 + 1.0) * max_period_s + 1.0) * sr / frame_samples).ceil() as usize;
         let fs = frame_samples as usize;
-        // the hop (a power of two near 5.8 ms) is far longer than the factor (a power of two
-        // of at most sr / 5000 samples), so it is a multiple of it at every rate accepted
+        // the hop (a power of two, at least 1/16 of a window near 23 ms) is longer than the
+        // factor (a power of two of at most sr / 5000 samples), so it is a multiple of it at
+        // every rate and hop accepted (a unit test checks them all)
         assert!(fs.is_multiple_of(factor), "a chroma frame is a whole number of decimated samples");
         let per_frame = fs / factor;
         // frames until a restarted filter chain's outputs are exact: each stage remembers its
@@ -562,11 +563,14 @@ mod tests {
 
     #[test]
     fn every_accepted_sample_rate_gives_whole_decimated_frames() {
-        // HarmonicCue::new asserts it; the analyzer accepts 8-192 kHz
+        // HarmonicCue::new asserts it; the analyzer accepts 8-192 kHz and 1-16 onset hops per
+        // window (powers of two)
         for sr in (8_000..=192_000).step_by(1_000).chain([11_025, 22_050, 44_100, 88_200, 176_400]) {
-            let hop = super::super::onset::onset_hop(sr);
-            let cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
-            assert_eq!(cue.per_frame * cue.pristine.factor() as u64, cue.frame_samples as u64, "{sr} Hz");
+            for hops_per_window in [1, 2, 4, 8, 16] {
+                let hop = super::super::onset::onset_hop(sr, hops_per_window);
+                let cue = HarmonicCue::new(sr, hop, 1.0, HarmonyConfig::default());
+                assert_eq!(cue.per_frame * cue.pristine.factor() as u64, cue.frame_samples as u64, "{sr} Hz, {hops_per_window} hops");
+            }
         }
     }
 

@@ -2,8 +2,9 @@
 //! rectified, against an adaptive threshold (a multiple of the median of the recent flux plus
 //! a floor).
 //!
-//! The detector runs on its own short hop (about 5.8 ms at 44.1 kHz, see [`onset_hop`]),
-//! independent of the frame rate, so onset times are precise even at 30 fps. A peak at hop
+//! The detector runs on its own hop (5.8 ms at 44.1 kHz by default: a quarter of the 23 ms
+//! window, see [`onset_hop`] and [`OnsetConfig::hops_per_window`]), independent of the frame
+//! rate, so onset times are precise even at 30 fps. A peak at hop
 //! `c` is confirmed one hop later (the flux must have stopped rising), so the detection delay
 //! is one hop plus the window's own delay; the reported onset time corrects for both (see
 //! [`OnsetDetector::time_offset_s`]).
@@ -27,6 +28,12 @@ pub struct OnsetConfig {
     pub average_ratio: f32,
     /// Minimum time between two onsets.
     pub min_interval_s: f32,
+    /// Hops per analysis window (a power of two, 1-16): the window is about 23 ms (the power
+    /// of two nearest 4 x 5.8 ms, 1024 samples at 44.1/48 kHz) and the hop this fraction of
+    /// it. 4 (5.8 ms hops) by default; 2 (11.6 ms) makes the whole analysis about 1.4x faster
+    /// but reports onsets and beats later and less precisely (docs/analysis.md, "The onset
+    /// hop").
+    pub hops_per_window: u32,
     /// Frequency range of the bins that vote (Hz).
     pub lo_hz: f32,
     pub hi_hz: f32,
@@ -53,6 +60,7 @@ impl Default for OnsetConfig {
             median_window_s: 0.3,
             average_ratio: 1.0,
             min_interval_s: 0.05,
+            hops_per_window: 4,
             lo_hz: 30.0,
             hi_hz: 16_000.0,
             whiten_s: 3.0,
@@ -62,11 +70,18 @@ impl Default for OnsetConfig {
     }
 }
 
-/// Hop of the onset detector in samples: the power of two nearest 5.8 ms (256 at 44.1/48 kHz).
-pub fn onset_hop(sample_rate: u32) -> usize {
+/// The onset window in samples: four times the power of two nearest 5.8 ms (1024 at
+/// 44.1/48 kHz).
+pub fn onset_window(sample_rate: u32) -> usize {
     let target = sample_rate as f64 * 0.0058;
     let p = target.log2().round().clamp(5.0, 12.0) as u32;
-    1usize << p
+    4 << p
+}
+
+/// Hop of the onset detector in samples: the window over `hops_per_window`
+/// ([`OnsetConfig::hops_per_window`], a power of two, validated).
+pub fn onset_hop(sample_rate: u32, hops_per_window: u32) -> usize {
+    onset_window(sample_rate) / hops_per_window.max(1) as usize
 }
 
 /// One detected onset.
@@ -210,8 +225,8 @@ pub struct OnsetDetector {
 
 impl OnsetDetector {
     pub fn new(sample_rate: u32, cfg: OnsetConfig) -> Self {
-        let hop = onset_hop(sample_rate);
-        let win = 4 * hop;
+        let hop = onset_hop(sample_rate, cfg.hops_per_window);
+        let win = onset_window(sample_rate);
         let bin_hz = sample_rate as f32 / win as f32;
         let lo = ((cfg.lo_hz / bin_hz).ceil() as usize).max(1);
         let hi = ((cfg.hi_hz / bin_hz).floor() as usize).min(win / 2).max(lo + 1);
