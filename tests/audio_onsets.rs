@@ -90,16 +90,15 @@ fn demo_song_onsets_score_above_0_9() {
 }
 
 /// Soft pitched notes (harmonics 1-5 of 200-800 Hz, 5 ms attack, 0.12 s decay) at `amp`,
-/// each 130-210 ms after one of the loud (0.5) clicks of [`click_times`] (at 110 ms the
-/// moving-average threshold still holds the click: docs/analysis.md, "Adaptive whitening").
-/// Returns the audio, the note times and all true onset times.
+/// each 110-190 ms after one of the loud (0.5) clicks of [`click_times`]. Returns the audio,
+/// the note times and all true onset times.
 fn soft_notes_between_loud_clicks(sr: u32, amp: f32) -> (raybeat::audio::DecodedAudio, Vec<f64>, Vec<f64>) {
     let clicks_at = click_times();
     let secs = clicks_at.last().unwrap() + 1.0;
     let mut audio = clicks(sr, secs, &clicks_at, 0.5);
     let mut notes = Vec::new();
     for (i, w) in clicks_at.windows(2).enumerate() {
-        let t = w[0] + 0.13 + 0.02 * (i % 5) as f64;
+        let t = w[0] + 0.11 + 0.02 * (i % 5) as f64;
         if w[1] - t < 0.1 {
             continue;
         }
