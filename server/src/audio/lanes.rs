@@ -9,6 +9,10 @@
 
 const LANES: usize = 8;
 
+// Not inlined: inlined, its pairing of lanes 0 with 4, 1 with 5, ... led the compiler to lay
+// the accumulators out as four two-lane vectors with a shuffle per add (three instructions per
+// two values); apart, the loop keeps all eight lanes in one vector register.
+#[inline(never)]
 fn reduce(acc: [f32; LANES]) -> f32 {
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
 }
@@ -17,8 +21,7 @@ fn reduce(acc: [f32; LANES]) -> f32 {
 #[inline]
 fn lane_sum(xs: &[f32], f: impl Fn(f32) -> f32) -> f32 {
     let mut acc = [0.0f32; LANES];
-    let chunks = xs.chunks_exact(LANES);
-    let tail = chunks.remainder();
+    let (chunks, tail) = xs.as_chunks::<LANES>();
     for c in chunks {
         for j in 0..LANES {
             acc[j] += f(c[j]);
@@ -46,8 +49,7 @@ pub fn sum_squares(xs: &[f32]) -> f32 {
 pub fn max_from_zero(xs: &[f32]) -> f32 {
     let mx = |a: f32, b: f32| if b > a { b } else { a };
     let mut acc = [0.0f32; LANES];
-    let chunks = xs.chunks_exact(LANES);
-    let tail = chunks.remainder();
+    let (chunks, tail) = xs.as_chunks::<LANES>();
     for c in chunks {
         for j in 0..LANES {
             acc[j] = mx(acc[j], c[j]);

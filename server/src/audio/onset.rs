@@ -111,6 +111,9 @@ struct LogFlux {
     gain: f32,
     /// Log spectra of the last two hops (ring of 2), the reference is the older one.
     prev: [Vec<f32>; 2],
+    /// The slot of `prev` that holds the newest log spectrum.
+    newest: usize,
+    /// Scratch: this hop's log spectrum, swapped into `prev` when done (no copy).
     cur: Vec<f32>,
     /// Per bin: the rectified rise of this hop over the reference (scratch).
     rise: Vec<f32>,
@@ -118,7 +121,12 @@ struct LogFlux {
 
 impl LogFlux {
     fn new(bins: usize, gain: f32) -> Self {
-        LogFlux { gain, prev: [vec![0.0; bins], vec![0.0; bins]], cur: vec![0.0; bins], rise: vec![0.0; bins] }
+        LogFlux { gain, prev: [vec![0.0; bins], vec![0.0; bins]], newest: 0, cur: vec![0.0; bins], rise: vec![0.0; bins] }
+    }
+
+    /// The log spectrum of the last step (zeros before the first).
+    fn latest(&self) -> &[f32] {
+        &self.prev[self.newest]
     }
 
     /// Flux of `mags` (one value per voting bin, >= 0); `slot` (the hop count mod 2) names
@@ -126,37 +134,40 @@ impl LogFlux {
     fn step(&mut self, mags: &[f32], slot: usize) -> f32 {
         let gain = self.gain;
         // the argument is >= 1 (gain > 0 is validated): in fast_ln's range
-        for (c, &m) in self.cur.iter_mut().zip(mags) {
-            *c = fast_ln::ln(1.0 + gain * m);
-        }
+        let log = |m: f32| fast_ln::ln(1.0 + gain * m);
         // Difference against the spectrum two hops back, max-filtered over 3 bins (as in
         // SuperFlux): noise and vibrato wiggle from hop to hop and bin to bin, so they no
         // longer read as rises, while a real attack still rises in every bin.
         let reference = &self.prev[slot];
-        let n = self.cur.len();
+        let n = self.cur.len().min(mags.len());
         // rise[k] = max(cur[k] - max(ref[k-1..=k+1]), 0), edges clamped. Both spectra are
         // logs of values >= 1 (finite, >= 0), so a plain comparison gives f32::max's value
-        // and the loop vectorises.
+        // and the loop vectorises. The log and the rise are one pass over the bins.
         let mx = |a: f32, b: f32| if a > b { a } else { b };
         let rise = |cur: f32, l: f32, c: f32, r: f32| {
             let d = cur - mx(mx(c, l), r);
             if d > 0.0 { d } else { 0.0 }
         };
-        let cur = &self.cur;
+        let (cur, out) = (&mut self.cur[..n], &mut self.rise[..n]);
         if n == 1 {
-            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[0]);
+            cur[0] = log(mags[0]);
+            out[0] = rise(cur[0], reference[0], reference[0], reference[0]);
         } else if n > 1 {
-            self.rise[0] = rise(cur[0], reference[0], reference[0], reference[1]);
-            let inner = self.rise[1..n - 1].iter_mut().zip(&cur[1..n - 1]);
-            let refs = reference[..n - 2].iter().zip(&reference[1..n - 1]).zip(&reference[2..]);
-            for ((o, &c), ((&l, &m), &r)) in inner.zip(refs) {
-                *o = rise(c, l, m, r);
+            cur[0] = log(mags[0]);
+            out[0] = rise(cur[0], reference[0], reference[0], reference[1]);
+            let inner = out[1..n - 1].iter_mut().zip(cur[1..n - 1].iter_mut()).zip(&mags[1..n - 1]);
+            let refs = reference[..n - 2].iter().zip(&reference[1..n - 1]).zip(&reference[2..n]);
+            for (((o, c), &m), ((&l, &mid), &r)) in inner.zip(refs) {
+                *c = log(m);
+                *o = rise(*c, l, mid, r);
             }
-            self.rise[n - 1] = rise(cur[n - 1], reference[n - 2], reference[n - 1], reference[n - 1]);
+            cur[n - 1] = log(mags[n - 1]);
+            out[n - 1] = rise(cur[n - 1], reference[n - 2], reference[n - 1], reference[n - 1]);
         }
         // summed in eight lanes (an in-order sum of ~370 values was one long dependency chain)
-        let flux = super::lanes::sum(&self.rise) / n as f32;
-        self.prev[slot].copy_from_slice(&self.cur);
+        let flux = super::lanes::sum(&self.rise[..n]) / n as f32;
+        std::mem::swap(&mut self.prev[slot], &mut self.cur);
+        self.newest = slot;
         if flux.is_finite() { flux } else { 0.0 }
     }
 }
@@ -285,7 +296,7 @@ impl OnsetDetector {
     /// Log-compressed (not whitened) spectrum of the last processed hop (one value per
     /// voting bin).
     pub fn log_spectrum(&self) -> &[f32] {
-        &self.accent.cur
+        self.accent.latest()
     }
 
     /// Replaces one occurrence of `old` in the sorted `v` by `new`, keeping it sorted: the
