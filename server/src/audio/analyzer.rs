@@ -625,19 +625,14 @@ fn add_squares(sq: &mut [[f64; SQ_LANES]; 2], t0: u64, run: &[f32], ch: usize) {
     let body = &run[head * ch..(head + body_frames) * ch];
     let [left, right] = sq;
     if ch == 2 {
-        // Lane l as one (left, right) pair: each sample frame's two channels are adjacent in
-        // the input, so a pair is one two-wide load, convert, multiply and add (with the
-        // lanes apart the compiler gathered every sample on its own). Each lane adds the same
-        // values in the same order as below.
-        let mut pairs: [[f64; 2]; SQ_LANES] = std::array::from_fn(|l| [left[l], right[l]]);
-        for c in body.chunks_exact(SQ_LANES * 2) {
-            for l in 0..SQ_LANES {
-                pairs[l][0] += sqr(c[2 * l]);
-                pairs[l][1] += sqr(c[2 * l + 1]);
-            }
-        }
+        // The lanes interleaved as the samples are (left of lane 0, right of lane 0, left of
+        // lane 1, ...), so each block of four sample frames is two four-wide converts,
+        // multiplies and adds (with the lanes apart the compiler gathered every sample on its
+        // own). Each lane adds the same values in the same order as below.
+        let mut acc: [f64; 2 * SQ_LANES] = std::array::from_fn(|j| if j % 2 == 0 { left[j / 2] } else { right[j / 2] });
+        add_stereo_squares(&mut acc, body);
         for l in 0..SQ_LANES {
-            [left[l], right[l]] = pairs[l];
+            [left[l], right[l]] = [acc[2 * l], acc[2 * l + 1]];
         }
     } else {
         for c in body.chunks_exact(SQ_LANES * ch) {
@@ -650,6 +645,21 @@ fn add_squares(sq: &mut [[f64; SQ_LANES]; 2], t0: u64, run: &[f32], ch: usize) {
     for j in head + body_frames..frames {
         one(sq, t0 + j as u64, &run[j * ch..(j + 1) * ch]);
     }
+}
+
+/// Adds the squares of interleaved stereo blocks of [`SQ_LANES`] sample frames to `acc`,
+/// sample `j` of each block to `acc[j]`. Kept out of line: inlined into [`add_squares`], the
+/// accumulators went back to two-wide vectors (twice the instructions).
+#[inline(never)]
+fn add_stereo_squares(acc: &mut [f64; 2 * SQ_LANES], body: &[f32]) {
+    let mut a = *acc;
+    let (blocks, _) = body.as_chunks::<{ 2 * SQ_LANES }>();
+    for c in blocks {
+        for j in 0..2 * SQ_LANES {
+            a[j] += (c[j] as f64) * (c[j] as f64);
+        }
+    }
+    *acc = a;
 }
 
 /// Stores `src`, the samples from stream position `total` on, into the power-of-two `ring`
