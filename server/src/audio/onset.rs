@@ -211,8 +211,9 @@ pub struct OnsetDetector {
     spectrum: Spectrum,
     hop: usize,
     sample_rate: u32,
-    /// First bin of the flux (each bin from here on is one value of the log spectrum).
+    /// The voting bins `lo_bin..hi_bin` (each is one value of the log spectrum).
     lo_bin: usize,
+    hi_bin: usize,
     /// The flux of the plain log spectrum (the trackers' onset strength).
     accent: LogFlux,
     /// The whitened flux the peak picker reads, when `whiten_s` > 0.
@@ -258,6 +259,7 @@ impl OnsetDetector {
                 flux: LogFlux::new(bins.div_ceil(2), cfg.whiten_gain),
             }),
             lo_bin: lo,
+            hi_bin: hi,
             recent: vec![0.0; med_len],
             recent_pos: 0,
             sorted: vec![0.0; med_len],
@@ -319,7 +321,9 @@ impl OnsetDetector {
     /// its last sample + 1).
     pub fn process(&mut self, older: &[f32], newer: &[f32], end_time: f64) -> FluxStep {
         let slot = (self.hops % 2) as usize;
-        let mags = &self.spectrum.compute_from(older, newer)[self.lo_bin..];
+        // the voting bins only: the whitening's pairs must not reach past them (with an odd
+        // count its last pair took the first bin above `hi_hz`)
+        let mags = &self.spectrum.compute_from(older, newer)[self.lo_bin..self.hi_bin];
         let flux = self.accent.step(mags, slot);
         // The peak picker reads the whitened flux where whitening is on, the plain one else.
         let pick = match &mut self.whitening {
