@@ -10,7 +10,9 @@ export NODEVICE_SELECT=1 CARGO_TERM_COLOR=never RAYBEAT_REQUIRE_GPU=1 RAYBEAT_RE
 # A one-shot build gains nothing from incremental state, which took ~3 GB of disk.
 export CARGO_INCREMENTAL=0
 
+t_setup=$SECONDS
 scripts/setup.sh || { echo "test: setup failed"; exit 1; }
+t_setup=$((SECONDS - t_setup))
 
 results=()
 failed=0
@@ -35,5 +37,6 @@ fi
 echo
 echo "=== summary"
 echo "disk: $(df -h . | awk 'NR==2 {print $4 " free of " $2}'), target/: $(du -sh target 2>/dev/null | cut -f1)"
+echo "setup (apt, npm, PyPI): $t_setup s; all steps: $SECONDS s"
 printf '%s\n' "${results[@]}"
 exit $failed
