@@ -208,3 +208,35 @@ async fn scenes_lists_the_catalog() {
     assert!(n >= 9);
     assert_eq!(v["scenes"].as_array().map(|a| a.len()), Some(n));
 }
+
+#[tokio::test]
+async fn unknown_api_paths_get_a_json_404_while_page_paths_still_get_the_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let web = dir.path().join("web");
+    std::fs::create_dir_all(&web).unwrap();
+    std::fs::write(web.join("index.html"), "<!doctype html><title>raybeat</title>").unwrap();
+    let mut cfg = raybeat::api::ServerConfig::new("127.0.0.1:0".parse().unwrap(), dir.path().to_path_buf());
+    cfg.web_dir = web;
+    cfg.params_file = None;
+    let state = raybeat::api::AppState::new(cfg).unwrap();
+    for (method, uri) in [("GET", "/api/nonexistent"), ("POST", "/api/songs/x/y/z"), ("DELETE", "/api/"), ("GET", "/api")] {
+        let req = Request::builder().method(method).uri(uri).body(Body::empty()).unwrap();
+        let (status, _, body) = call(&state, req).await;
+        assert_eq!(status, StatusCode::NOT_FOUND, "{method} {uri}");
+        let err = &json(&body)["error"];
+        assert_eq!(err["code"], "not_found", "{method} {uri}");
+        assert!(err["message"].as_str().unwrap().contains(&format!("{method} {uri}")), "{method} {uri}: {err}");
+    }
+    // the real routes still answer, and a wrong method on one is still 405, not 404
+    let (status, _, _) = call(&state, get("/api/health")).await;
+    assert_eq!(status, StatusCode::OK);
+    let req = Request::builder().method("POST").uri("/api/health").body(Body::empty()).unwrap();
+    assert_eq!(call(&state, req).await.0, StatusCode::METHOD_NOT_ALLOWED);
+    // the page and its client-side routes are still the page
+    for uri in ["/", "/some/view"] {
+        let (status, headers, body) = call(&state, get(uri)).await;
+        assert_eq!(status, StatusCode::OK, "{uri}");
+        assert!(headers["content-type"].to_str().unwrap().starts_with("text/html"), "{uri}");
+        assert!(String::from_utf8_lossy(&body).contains("<title>raybeat</title>"), "{uri}");
+    }
+}

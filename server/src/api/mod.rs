@@ -133,12 +133,23 @@ pub fn app(state: AppState) -> Router {
     let index = web.join("index.html");
     let static_files = tower_http::services::ServeDir::new(&web)
         .fallback(tower_http::services::ServeFile::new(index));
-    let api = api_routes().layer(DefaultBodyLimit::max(limit)).with_state(state);
+    // An unknown path under /api/ is a client's mistake: it gets a JSON 404 naming it, where
+    // the page's fallback below would answer 200 with index.html.
+    let api = api_routes()
+        .route("/api/{*rest}", axum::routing::any(unknown_api))
+        .route("/api/", axum::routing::any(unknown_api))
+        .route("/api", axum::routing::any(unknown_api))
+        .layer(DefaultBodyLimit::max(limit))
+        .with_state(state);
     if web.join("index.html").is_file() {
         api.fallback_service(static_files)
     } else {
         api.fallback(no_page)
     }
+}
+
+async fn unknown_api(method: axum::http::Method, uri: axum::http::Uri) -> error::ApiError {
+    error::ApiError::not_found(format!("no API endpoint {method} {}: /api/openapi.json lists them", uri.path()))
 }
 
 async fn no_page() -> impl IntoResponse {
