@@ -131,6 +131,7 @@ pub fn app(state: AppState) -> Router {
     let limit = state.config.max_upload_bytes;
     let web = state.config.web_dir.clone();
     let index = web.join("index.html");
+    let has_page = index.is_file();
     let static_files = tower_http::services::ServeDir::new(&web)
         .fallback(tower_http::services::ServeFile::new(index));
     // An unknown path under /api/ is a client's mistake: it gets a JSON 404 naming it, where
@@ -141,7 +142,7 @@ pub fn app(state: AppState) -> Router {
         .route("/api", axum::routing::any(unknown_api))
         .layer(DefaultBodyLimit::max(limit))
         .with_state(state);
-    if web.join("index.html").is_file() {
+    if has_page {
         api.fallback_service(static_files)
     } else {
         api.fallback(no_page)
