@@ -3,7 +3,7 @@
 #   make test                    float vectors (4 widths) + many-pixel frames vs the Rust model
 #   make synth SCENE=box [CORES=4] [FRAC=18]   yosys statistics of one scene's GPU
 #   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0] [SPLIT=2000] [PGO=1]   build the harness, print its path
-# Builds go to ../target/fpga-sim, shared with the server's model cache (server/src/fpga/model.rs).
+# Builds go to ../target/fpga-sim, shared with the server's model cache (server/fpga/src/model.rs).
 SHELL := /bin/bash
 VERILATOR ?= verilator
 YOSYS ?= yosys

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes tests/data/mir_eval_cases.json: synthetic reference/estimate pairs (fixed seed)
-with mir_eval 0.8.2's onset F, beat F and continuity (CMLc, CMLt, AMLc, AMLt). tests/audio_scorer.rs
+with mir_eval 0.8.2's onset F, beat F and continuity (CMLc, CMLt, AMLc, AMLt). tests/integration/audio/scorer.rs
 checks raybeat's scorer against these numbers.
 
     python3 scripts/analysis/check_scorer.py

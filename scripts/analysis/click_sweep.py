@@ -3,7 +3,7 @@
 the beat clock at half the clicks' tempo. A click track has no harmony, so the harmonic cue
 (audio::harmony) must leave its doubled tempo alone; where a click falls on the cue's chroma
 hops drifts with the tempo, and at some tempi that drift looks like a consistent difference
-between the two half-beat grids. The clicks are those of tests/audio_support (30 ms of a
+between the two half-beat grids. The clicks are those of tests/integration/support/signals.rs (30 ms of a
 1500 Hz tone and noise, decaying with 8 ms), from 0.25 s on, 60 s long, 44.1 kHz mono.
 
     cargo build --release && python3 scripts/analysis/click_sweep.py [FROM TO STEP] [-- --config CFG.json]

@@ -4,7 +4,7 @@
 Prints the misses by MIDI instrument (channel, or GM drum note), how many misses follow the
 previous true onset within 50 ms (closer than the detector's minimum interval), and, for
 detections less than 100 ms apart, the onset flux between the two peaks (recomputed here the
-way `server/src/audio/onset.rs` computes the trackers' plain flux; the peak picker reads a
+way `server/core/src/audio/onset.rs` computes the trackers' plain flux; the peak picker reads a
 whitened one since the "Adaptive whitening" change) for false and true pairs. The numbers in
 docs/analysis.md ("music001's onsets") come from:
 

@@ -14,7 +14,7 @@ Outputs
   tests/data/generated/mood/*.s16      raw 16-bit stereo 44.1 kHz renderings (gitignored)
   data/mood/renders.csv                one row per rendering: cues, label, key, split
   data/mood/features.csv               written by `raybeat mood features` from renders.csv
-  server/src/mood/model.json           the shipped model, `raybeat mood train` on features.csv
+  server/core/src/mood/model.json           the shipped model, `raybeat mood train` on features.csv
 
 Usage (from the repository root):
   python3 scripts/mood/make_dataset.py [--chorales 120] [--seconds 20] [--no-features]

@@ -1,5 +1,5 @@
 // Globals: the one uniform block shared by every pass.
-// Mirrored by server/src/render/uniforms.rs (a naga-reflection test checks offsets) and by
+// Mirrored by server/render/src/uniforms.rs (a naga-reflection test checks offsets) and by
 // the page's TypeScript packer. A flat list of vec4<f32>: every field is a float, so the
 // page packs it as one Float32Array. Field meanings and sources: docs/render.md.
 struct Globals {

@@ -1,7 +1,7 @@
 // FPGA reference, part 1 of 3: the register block and the SDF helpers, in f32.
-// The same algorithm as rtl/ and server/src/fpga/ (operation order kept), so the fidelity
+// The same algorithm as rtl/ and server/fpga/src/ (operation order kept), so the fidelity
 // benchmark compares number formats, not algorithms. Composition order:
-// common.wgsl, scene_<name>.wgsl, march.wgsl (see server/src/fpga/reference.rs).
+// common.wgsl, scene_<name>.wgsl, march.wgsl (see server/lab/src/fpga/reference.rs).
 
 struct Regs {
   eye: vec4<f32>,

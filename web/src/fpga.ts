@@ -1,9 +1,9 @@
 // The FPGA model's frames from /api/fpga/ws, drawn beside the WebGPU view.
-// Messages (server/src/api/fpga_ws.rs, docs/fpga.md): binary frames — "RBF1", width u16 LE,
+// Messages (server/api/src/fpga_ws.rs, docs/fpga.md): binary frames — "RBF1", width u16 LE,
 // height u16 LE, frame index u64 LE, then width x height x 3 RGB bytes — and JSON
 // `stats` / `error` messages.
 
-// WebGPU scenes with an FPGA twin (names FpgaScene::parse in server/src/fpga/sdf.rs takes).
+// WebGPU scenes with an FPGA twin (names FpgaScene::parse in server/fpga/src/sdf.rs takes).
 // The others show the box, the source design's own scene, rather than an error.
 const FPGA_TWINS: Record<string, string> = {
   lattice: 'lattice',

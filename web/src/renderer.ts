@@ -1,5 +1,5 @@
 // The page's WebGPU renderer. It composes every pass from shaders/manifest.json, the same
-// list the Rust renderer (server/src/render/shaders.rs) reads, so both run identical WGSL:
+// list the Rust renderer (server/render/src/shaders.rs) reads, so both run identical WGSL:
 // cone prepass -> march (HDR rgba16float) -> bloom down/up chain -> tone map (rgba8) ->
 // copy to the canvas. The uniform block arrives packed by the server with every frame
 // (`frame message .globals`, packed by render::uniforms::Globals); the page only fills in

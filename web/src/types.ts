@@ -1,4 +1,4 @@
-// TypeScript mirror of server/src/frame.rs (ParamFrame, version 1) and the protocol
+// TypeScript mirror of server/core/src/frame.rs (ParamFrame, version 1) and the protocol
 // messages of docs/protocol.md.
 
 export interface Groups { bass: number; mid: number; high: number; all: number }

@@ -1,5 +1,5 @@
 // The page composes each pass from shaders/manifest.json exactly as the Rust renderer does
-// (server/src/render/shaders.rs): every named file exists and the scene slot is filled.
+// (server/render/src/shaders.rs): every named file exists and the scene slot is filled.
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';

@@ -3,7 +3,7 @@ import { describe, expect, it } from 'vitest';
 import catalog from '../../shaders/scenes/catalog.json';
 import { fpgaSceneFor } from '../src/fpga';
 
-// The names server/src/fpga/sdf.rs (FpgaScene::parse) accepts for its six scenes.
+// The names server/fpga/src/sdf.rs (FpgaScene::parse) accepts for its six scenes.
 const FPGA_NAMES = ['box', 'crosses', 'lattice', 'box_minus_sphere', 'cube_minus_sphere', 'shapes', 'menger', 'sierpinski'];
 
 describe('the FPGA view', () => {

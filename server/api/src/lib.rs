@@ -1,0 +1,196 @@
+//! The axum server: `app(state) -> Router` so tests drive the router directly.
+//!
+//! Routes (each listed once in [`ROUTES`], which also feeds the OpenAPI test):
+//! songs (`songs.rs`, library in `library.rs`), parameters (`params.rs`), the scene
+//! catalog, the WebSocket (`ws.rs`, messages in `protocol.rs`), the FPGA frame socket
+//! (`fpga_ws.rs`) and the built page (`web/dist`).
+
+pub mod error;
+pub mod fpga_ws;
+pub mod json;
+pub mod library;
+pub mod openapi;
+pub mod params;
+pub mod protocol;
+pub mod songs;
+pub mod ws;
+
+use raybeat_core::frame::ParamFrame;
+use axum::extract::{DefaultBodyLimit, State};
+use axum::response::{Html, IntoResponse};
+use axum::{Json, Router};
+use library::{Library, SongKind};
+use params::{ParamsStore, ParamsView};
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::{Arc, RwLock};
+use tokio::sync::{broadcast, watch};
+
+/// Validated server configuration (parsed before any socket opens).
+#[derive(Debug, Clone)]
+pub struct ServerConfig {
+    pub addr: SocketAddr,
+    /// Songs picked up at start-up (not recursive).
+    pub music_dir: Option<PathBuf>,
+    /// Where uploads, the demo song's WAV and `params.json` live.
+    pub data_dir: PathBuf,
+    /// The built page (`npm run build` writes `web/dist`).
+    pub web_dir: PathBuf,
+    pub max_upload_bytes: usize,
+    /// How far ahead of the reported playback position frames are sent (seconds).
+    pub lead_s: f64,
+    /// `None` keeps parameters in memory only (tests).
+    pub params_file: Option<PathBuf>,
+}
+
+impl ServerConfig {
+    pub fn new(addr: SocketAddr, data_dir: PathBuf) -> Self {
+        ServerConfig {
+            addr,
+            music_dir: None,
+            params_file: Some(data_dir.join("params.json")),
+            data_dir,
+            web_dir: PathBuf::from("web/dist"),
+            max_upload_bytes: 200 * 1024 * 1024,
+            lead_s: 0.05,
+        }
+    }
+}
+
+#[derive(Clone)]
+pub struct AppState {
+    pub config: Arc<ServerConfig>,
+    pub library: Arc<Library>,
+    pub params: Arc<RwLock<ParamsStore>>,
+    pub params_tx: broadcast::Sender<ParamsView>,
+    /// The newest frame any session produced (drives the FPGA view).
+    pub latest_frame: Arc<watch::Sender<Arc<ParamFrame>>>,
+    /// The Verilator GPU models (built per scene on first use, restarted when they crash).
+    pub fpga: Arc<raybeat_fpga::FpgaService>,
+}
+
+impl AppState {
+    /// Creates the data folder, loads persisted parameters, adds the demo song and the
+    /// songs of `--music` and earlier uploads (analysed in the background).
+    /// Must run inside a tokio runtime.
+    pub fn new(config: ServerConfig) -> raybeat_core::Result<Self> {
+        std::fs::create_dir_all(&config.data_dir).map_err(|e| raybeat_core::Error::io(&config.data_dir, e))?;
+        let params = match &config.params_file {
+            Some(p) => ParamsStore::load(p)?,
+            None => ParamsStore::new_default(),
+        };
+        let uploads = config.data_dir.join("uploads");
+        let library = Library::new(uploads.clone(), raybeat_core::audio::analyzer::AnalyzerConfig::default());
+
+        let demo = raybeat_core::audio::demo::demo_song();
+        let demo_path = config.data_dir.join("demo.wav");
+        std::fs::write(&demo_path, raybeat_core::audio::decode::encode_wav_i16(&demo.audio)).map_err(|e| raybeat_core::Error::io(&demo_path, e))?;
+        library.add_decoded("demo".into(), "raybeat demo".into(), SongKind::Demo, demo_path, demo.audio.clone());
+
+        if let Some(dir) = &config.music_dir {
+            library.scan_dir(dir, SongKind::Library)?;
+        }
+        if uploads.is_dir() {
+            library.scan_dir(&uploads, SongKind::Upload)?;
+        }
+        let (params_tx, _) = broadcast::channel(64);
+        let (latest, _) = watch::channel(Arc::new(ParamFrame::silent(0.0)));
+        let fpga = Arc::new(raybeat_fpga::FpgaService::new(config.data_dir.join("fpga-models")));
+        Ok(AppState { config: Arc::new(config), library, params: Arc::new(RwLock::new(params)), params_tx, latest_frame: Arc::new(latest), fpga })
+    }
+}
+
+macro_rules! routes {
+    ($($method:ident $path:literal => $handler:path),* $(,)?) => {
+        /// Every API route as (method, path); the OpenAPI test checks each is documented.
+        pub const ROUTES: &[(&str, &str)] = &[$((stringify!($method), $path)),*];
+        fn api_routes() -> Router<AppState> {
+            Router::new() $(.route($path, axum::routing::$method($handler)))*
+        }
+    };
+}
+
+routes! {
+    get "/api/health" => health,
+    get "/api/songs" => songs::list_songs,
+    post "/api/songs" => songs::upload_song,
+    get "/api/songs/{id}" => songs::get_song,
+    delete "/api/songs/{id}" => songs::delete_song,
+    get "/api/songs/{id}/audio" => songs::song_audio,
+    get "/api/scenes" => scenes,
+    get "/api/params" => params::get_params,
+    put "/api/params" => params::put_params,
+    patch "/api/params" => params::patch_params,
+    get "/api/openapi.json" => openapi::openapi_json,
+    get "/api/ws" => ws::ws_handler,
+    get "/api/fpga/ws" => fpga_socket,
+}
+
+/// The whole application.
+pub fn app(state: AppState) -> Router {
+    let limit = state.config.max_upload_bytes;
+    let web = state.config.web_dir.clone();
+    let index = web.join("index.html");
+    let has_page = index.is_file();
+    let static_files = tower_http::services::ServeDir::new(&web)
+        .fallback(tower_http::services::ServeFile::new(index));
+    // An unknown path under /api/ is a client's mistake: it gets a JSON 404 naming it, where
+    // the page's fallback below would answer 200 with index.html.
+    let api = api_routes()
+        .route("/api/{*rest}", axum::routing::any(unknown_api))
+        .route("/api/", axum::routing::any(unknown_api))
+        .route("/api", axum::routing::any(unknown_api))
+        .layer(DefaultBodyLimit::max(limit))
+        .with_state(state);
+    if has_page {
+        api.fallback_service(static_files)
+    } else {
+        api.fallback(no_page)
+    }
+}
+
+async fn unknown_api(method: axum::http::Method, uri: axum::http::Uri) -> error::ApiError {
+    error::ApiError::not_found(format!("no API endpoint {method} {}: /api/openapi.json lists them", uri.path()))
+}
+
+async fn no_page() -> impl IntoResponse {
+    (
+        axum::http::StatusCode::NOT_FOUND,
+        Html("<!doctype html><title>raybeat</title><h1>raybeat</h1><p>The page is not built: run <code>npm run build</code> (scripts/run.sh does) and reload. The API is at <a href=\"/api/openapi.json\">/api/openapi.json</a>.</p>"),
+    )
+}
+
+#[derive(serde::Deserialize, utoipa::IntoParams)]
+pub struct FpgaQuery {
+    /// FPGA scene (box, lattice, cube_minus_sphere, menger, sierpinski, ...; see docs/fpga.md).
+    pub scene: String,
+}
+
+/// Frames of the Verilator GPU model driven by the newest live ParamFrame (docs/fpga.md).
+#[utoipa::path(get, path = "/api/fpga/ws", params(FpgaQuery), responses((status = 101, description = "WebSocket upgrade: binary RBF1 frames and JSON stats")))]
+pub async fn fpga_socket(ws: axum::extract::WebSocketUpgrade, axum::extract::Query(q): axum::extract::Query<FpgaQuery>, State(st): State<AppState>) -> axum::response::Response {
+    let frames = st.latest_frame.subscribe();
+    let service = st.fpga.clone();
+    ws.on_upgrade(move |socket| fpga_ws::serve_socket(socket, q.scene, frames, service))
+}
+
+#[utoipa::path(get, path = "/api/health", responses((status = 200, description = "server is up")))]
+pub async fn health() -> Json<serde_json::Value> {
+    Json(serde_json::json!({"ok": true, "version": env!("CARGO_PKG_VERSION")}))
+}
+
+/// The scene catalog, as `shaders/scenes/catalog.json` declares it.
+#[utoipa::path(get, path = "/api/scenes", responses((status = 200, description = "the scene catalog")))]
+pub async fn scenes(State(_st): State<AppState>) -> Json<serde_json::Value> {
+    Json(raybeat_core::scene::catalog_json().clone())
+}
+
+/// Serves [`app`] on `listener` until `shutdown` completes.
+pub async fn serve(listener: tokio::net::TcpListener, state: AppState, shutdown: impl std::future::Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
+    // Frames are small writes at 60 Hz: without TCP_NODELAY, Nagle's algorithm holds a
+    // frame until the previous one is acknowledged (tens of ms with delayed ACKs).
+    let listener = axum::serve::ListenerExt::tap_io(listener, |tcp| {
+        let _ = tcp.set_nodelay(true);
+    });
+    axum::serve(listener, app(state)).with_graceful_shutdown(shutdown).await
+}

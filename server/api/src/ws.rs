@@ -1,0 +1,264 @@
+//! `/api/ws`: one session per page. A receive loop owns the session state (what plays,
+//! where, the rig); a separate send task writes to the socket. Frames go through a `watch`
+//! (the newest replaces a stale one, so a slow client drops frames and never queues them or
+//! slows anyone else); control messages go through a small bounded queue.
+//!
+//! Clock: the page reports `audio.currentTime` (`position`); the server extrapolates from
+//! the last report with a monotonic clock and re-anchors on every report, so the song clock
+//! is the audio's and never a sum of frame deltas.
+
+use super::library::SongStatus;
+use super::params::ParamsView;
+use super::protocol::{ClientMsg, ServerMsg, PROTOCOL_VERSION};
+use super::AppState;
+use raybeat_core::frame::ParamFrame;
+use raybeat_core::pipeline::LivePipeline;
+use raybeat_render::uniforms::Globals;
+use raybeat_render::RenderOptions;
+use bytemuck::Zeroable;
+use raybeat_core::rig::Rig;
+use axum::extract::ws::{Message, Utf8Bytes, WebSocket, WebSocketUpgrade};
+use axum::extract::State;
+use axum::response::Response;
+use futures_util::{SinkExt, StreamExt};
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use tokio::sync::{mpsc, watch};
+
+/// Largest accepted message (a live PCM chunk of 1 s at 192 kHz is 768 kB).
+const MAX_MESSAGE_BYTES: usize = 2 << 20;
+
+#[utoipa::path(get, path = "/api/ws", responses((status = 101, description = "WebSocket upgrade; messages in docs/protocol.md")))]
+pub async fn ws_handler(ws: WebSocketUpgrade, State(st): State<AppState>) -> Response {
+    ws.max_message_size(MAX_MESSAGE_BYTES).on_upgrade(move |socket| session(socket, st))
+}
+
+enum Mode {
+    Idle,
+    Song { id: String, anchor_t: f64, anchor_at: Instant, playing: bool },
+    Live { pipeline: Box<LivePipeline>, latest: Option<ParamFrame> },
+}
+
+struct Session {
+    st: AppState,
+    mode: Mode,
+    rig: Rig,
+    overrides: BTreeMap<String, f32>,
+    ctl: mpsc::Sender<Message>,
+    frames: watch::Sender<Option<Utf8Bytes>>,
+}
+
+fn now_ms() -> f64 {
+    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs_f64() * 1000.0).unwrap_or(0.0)
+}
+
+fn to_text(msg: &ServerMsg) -> Utf8Bytes {
+    // Serialising our own types cannot fail (no non-string map keys, no NaN: frames are sanitised).
+    Utf8Bytes::from(serde_json::to_string(msg).unwrap_or_else(|e| format!(r#"{{"type":"error","code":"internal","message":"{e}"}}"#)))
+}
+
+impl Session {
+    fn send_ctl(&self, msg: &ServerMsg) {
+        // A full queue means the client stopped reading: drop control messages rather than grow.
+        let _ = self.ctl.try_send(Message::Text(to_text(msg)));
+    }
+
+    fn error(&self, code: &str, message: &str) {
+        self.send_ctl(&ServerMsg::Error { code, message });
+    }
+
+    fn params_changed(&mut self, view: &ParamsView) {
+        let (rig, overrides) = self.st.params.read().unwrap().rig();
+        self.rig = rig;
+        self.overrides = overrides;
+        self.send_ctl(&ServerMsg::ParamsChanged { params: view });
+    }
+
+    fn song_position(&self) -> Option<(String, f64, bool)> {
+        match &self.mode {
+            Mode::Song { id, anchor_t, anchor_at, playing } => {
+                let t = if *playing { anchor_t + anchor_at.elapsed().as_secs_f64() } else { *anchor_t };
+                Some((id.clone(), t, *playing))
+            }
+            _ => None,
+        }
+    }
+
+    /// One tick: the frame for the current song time plus the lead, rig applied.
+    fn tick(&mut self) {
+        let fps = self.st.library.cfg.fps;
+        let (song, mut frame, playing) = match &mut self.mode {
+            Mode::Idle => return,
+            Mode::Live { latest, .. } => match latest.take() {
+                Some(f) => ("live".to_string(), f, true),
+                None => return,
+            },
+            Mode::Song { .. } => {
+                let (id, t, playing) = self.song_position().expect("song mode");
+                let t = t + self.st.config.lead_s;
+                let frame = match self.st.library.data(&id) {
+                    Some(SongStatus::Ready(data)) => data.frame_at(t, fps).cloned().unwrap_or_else(|| ParamFrame::silent(t)),
+                    _ => {
+                        let mut f = ParamFrame::silent(t);
+                        f.index = (t.max(0.0) * fps as f64) as u64;
+                        f.time = f.index as f64 / fps as f64;
+                        f
+                    }
+                };
+                (id, frame, playing)
+            }
+        };
+        self.rig.resolve(&mut frame, &self.overrides);
+        let globals = match raybeat_core::scene::catalog().get(&frame.scene) {
+            Some(def) => Globals::new(&frame, def, 1, 1, &RenderOptions::default()),
+            None => Globals::zeroed(),
+        };
+        let floats: &[f32] = bytemuck::cast_slice(globals.as_bytes());
+        let text = to_text(&ServerMsg::Frame { song: &song, playing, sent_at_ms: now_ms(), globals: floats, frame: &frame });
+        self.st.latest_frame.send_replace(Arc::new(frame));
+        self.frames.send_replace(Some(text));
+    }
+
+    fn handle_text(&mut self, text: &str) {
+        let msg: ClientMsg = match serde_json::from_str(text) {
+            Ok(m) => m,
+            Err(e) => return self.error("bad_message", &format!("could not parse message: {e}")),
+        };
+        match msg {
+            ClientMsg::Hello { v, .. } => {
+                if v != PROTOCOL_VERSION {
+                    self.error("version", &format!("server speaks protocol {PROTOCOL_VERSION}, client sent {v}"));
+                }
+                self.send_ctl(&ServerMsg::Hello { v: PROTOCOL_VERSION, server: concat!("raybeat ", env!("CARGO_PKG_VERSION")), fps: self.st.library.cfg.fps, frame_version: raybeat_core::frame::FRAME_VERSION });
+                let view = self.st.params.read().unwrap().view();
+                self.params_changed(&view);
+            }
+            ClientMsg::Play { song, position } => {
+                if !super::library::valid_id(&song) || self.st.library.info(&song).is_none() {
+                    return self.error("unknown_song", &format!("no song '{song}'"));
+                }
+                if !position.is_finite() || position < 0.0 {
+                    return self.error("bad_position", "position must be a finite number >= 0");
+                }
+                if let Some(info) = self.st.library.info(&song) {
+                    self.send_ctl(&ServerMsg::AnalysisProgress { song: &song, progress: info.progress, status: info.status });
+                }
+                self.mode = Mode::Song { id: song, anchor_t: position, anchor_at: Instant::now(), playing: true };
+            }
+            ClientMsg::Position { t } | ClientMsg::Seek { t } => {
+                if !t.is_finite() || t < 0.0 {
+                    return self.error("bad_position", "t must be a finite number >= 0");
+                }
+                match &mut self.mode {
+                    Mode::Song { anchor_t, anchor_at, .. } => {
+                        *anchor_t = t;
+                        *anchor_at = Instant::now();
+                    }
+                    _ => self.error("not_playing", "position/seek need a song: send play first"),
+                }
+            }
+            ClientMsg::Pause => {
+                if let Some((_, t, _)) = self.song_position() {
+                    if let Mode::Song { anchor_t, anchor_at, playing, .. } = &mut self.mode {
+                        *anchor_t = t;
+                        *anchor_at = Instant::now();
+                        *playing = false;
+                    }
+                }
+            }
+            ClientMsg::SetParams { patch } => {
+                let result = super::params::apply_patch(&self.st, patch);
+                if let Err(e) = result {
+                    self.error(&e.body.code, &e.body.message);
+                }
+                // The broadcast reaches this session too and rebuilds its rig.
+            }
+            ClientMsg::LiveStart { sample_rate } => {
+                if !(8_000..=192_000).contains(&sample_rate) {
+                    return self.error("bad_sample_rate", &format!("sample_rate {sample_rate} is outside 8000..192000"));
+                }
+                match LivePipeline::new(sample_rate, 1, self.st.library.cfg.clone()) {
+                    Ok(p) => self.mode = Mode::Live { pipeline: Box::new(p), latest: None },
+                    Err(e) => self.error("live", &e.to_string()),
+                }
+            }
+            ClientMsg::LiveStop => self.mode = Mode::Idle,
+        }
+    }
+
+    fn handle_binary(&mut self, bytes: &[u8]) {
+        let Mode::Live { pipeline, latest } = &mut self.mode else {
+            return self.error("not_live", "binary PCM needs live_start first");
+        };
+        if !bytes.len().is_multiple_of(4) {
+            return self.error("bad_pcm", "PCM chunks are little-endian f32: length must be a multiple of 4");
+        }
+        let samples: Vec<f32> = bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+        if let Some(f) = pipeline.push(&samples).pop() {
+            *latest = Some(f);
+        }
+    }
+}
+
+async fn session(socket: WebSocket, st: AppState) {
+    let (mut sink, mut stream) = socket.split();
+    let (ctl, mut ctl_rx) = mpsc::channel::<Message>(64);
+    let (frames, mut frames_rx) = watch::channel::<Option<Utf8Bytes>>(None);
+
+    let sender = tokio::spawn(async move {
+        loop {
+            let msg = tokio::select! {
+                biased;
+                m = ctl_rx.recv() => match m { Some(m) => m, None => break },
+                r = frames_rx.changed() => {
+                    if r.is_err() { break; }
+                    let text = frames_rx.borrow_and_update().clone();
+                    match text { Some(t) => Message::Text(t), None => continue }
+                }
+            };
+            if sink.send(msg).await.is_err() {
+                break; // the client left
+            }
+        }
+    });
+
+    let (rig, overrides) = st.params.read().unwrap().rig();
+    let mut params_rx = st.params_tx.subscribe();
+    let mut progress_rx = st.library.progress_tx.subscribe();
+    let mut s = Session { st: st.clone(), mode: Mode::Idle, rig, overrides, ctl, frames };
+    let mut ticker = tokio::time::interval(Duration::from_secs_f64(1.0 / s.st.library.cfg.fps as f64));
+    ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+
+    loop {
+        tokio::select! {
+            _ = ticker.tick() => s.tick(),
+            m = stream.next() => match m {
+                Some(Ok(Message::Text(t))) => s.handle_text(t.as_str()),
+                Some(Ok(Message::Binary(b))) => s.handle_binary(&b),
+                Some(Ok(Message::Close(_))) | None | Some(Err(_)) => break,
+                Some(Ok(_)) => {} // ping/pong are answered by axum
+            },
+            p = params_rx.recv() => match p {
+                Ok(view) => s.params_changed(&view),
+                Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => {
+                    let view = s.st.params.read().unwrap().view();
+                    s.params_changed(&view);
+                }
+                Err(_) => {}
+            },
+            e = progress_rx.recv() => {
+                if let Ok(e) = e {
+                    let mine = matches!(&s.mode, Mode::Song { id, .. } if *id == e.song);
+                    if mine || e.status != "analyzing" {
+                        s.send_ctl(&ServerMsg::AnalysisProgress { song: &e.song, progress: e.progress, status: e.status });
+                    }
+                }
+            }
+        }
+        if sender.is_finished() {
+            break;
+        }
+    }
+    sender.abort();
+}

@@ -1,0 +1,22 @@
+//! raybeat-core: everything between a song and a [`ParamFrame`], with no GPU, no server and
+//! no simulator (docs/architecture.md).
+//!
+//! * [`audio`]    decode, spectrum, envelopes, onsets, tempo/beat, LFOs, the streaming Analyzer
+//! * [`frame`]    `ParamFrame`, the one wire type every consumer reads
+//! * [`mood`]     features, key/mode, energy/valence, the 2-10-3 MLP, the six configurations
+//! * [`scene`]    the scene catalog (parameters, ranges, default drivers)
+//! * [`rig`]      how frame signals drive scene parameters and the camera
+//! * [`pipeline`] Analyzer + mood tracker: [`analyze_song`] (offline) and [`LivePipeline`]
+
+pub mod audio;
+pub mod error;
+pub mod frame;
+pub mod mood;
+pub mod pipeline;
+pub mod rig;
+pub mod scene;
+pub mod size;
+
+pub use error::{Error, Result};
+pub use frame::ParamFrame;
+pub use pipeline::{analyze_song, LivePipeline, SongData};

@@ -1,0 +1,24 @@
+//! fpga: the ray-marching GPU's software twin and the driver of its Verilator model.
+//!
+//! * [`float`]     bit-exact model of the RTL's 1.8.18 float (and other fraction widths)
+//! * [`arith`]     the arithmetic trait the model is written against (RTL float or f32)
+//! * [`sdf`]       the SDF blocks and scenes, in the RTL's operation order
+//! * [`gpu`]       ray generator, marching step, colour and the ring's cycle count
+//! * [`latency`]   the RTL's pipeline latencies (checked against the harness)
+//! * [`registers`] the register file, filled from a `ParamFrame`
+//! * [`model`]     build and drive the Verilator harness
+//! * [`service`]   `FpgaService`: one model per scene for the server
+
+pub mod arith;
+pub mod float;
+pub mod gpu;
+pub mod latency;
+pub mod model;
+pub mod registers;
+pub mod sdf;
+pub mod service;
+
+pub use registers::Registers;
+pub use service::{FpgaFrame, FpgaService};
+
+// The f32 WGSL reference render and the RTL test vectors are the lab crate's (raybeat_lab::fpga).

@@ -1,0 +1,16 @@
+//! `raybeat bench <what>`: benchmarks that print tables (speed lives here, never in tests).
+//! Each module holds its command-line arguments and its `run`; the binary only dispatches.
+//!
+//! * [`analysis`] real-time factor of the audio analysis, side by side with aubio
+//! * [`render`]   cone marching on/off per scene; error against time ([`render_diagnose`]
+//!   attributes the cone on/off differences)
+//! * [`fpga`]     the Verilator model's speed, cycles against cores, fidelity against f32
+//! * [`server`]   WebSocket load against a real server on loopback
+//! * [`chart`]    the line charts the benches write
+
+pub mod analysis;
+pub mod chart;
+pub mod fpga;
+pub mod render;
+pub mod render_diagnose;
+pub mod server;

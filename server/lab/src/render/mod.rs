@@ -1,0 +1,11 @@
+//! Render research tooling (the renderer itself is `raybeat_render`).
+//!
+//! * [`compare`]   image differences (golden tests, cone on/off, the benchmark)
+//! * [`probe`]     the Lipschitz probe over a scene's own WGSL
+//! * [`synthetic`] deterministic frames with no audio, for goldens, tests and the bench
+
+pub mod compare;
+pub mod probe;
+pub mod synthetic;
+
+pub use probe::{lipschitz_probe, LipschitzEstimate};

@@ -1,0 +1,22 @@
+//! Headless wgpu renderer over `shaders/` (the same WGSL the page runs).
+//!
+//! * [`shaders`]: embedded WGSL and the manifest's composition order per pass
+//! * [`uniforms`]: the `Globals` block packed from a ParamFrame
+//! * [`gpu`]: adapter and device setup (kept apart from rendering)
+//! * [`Renderer`]: pipelines per scene, passes cone -> march -> bloom -> tonemap
+//! * [`png`]: PNG files; [`video`]: PNG sequences and ffmpeg export
+//!
+//! Image metrics, the Lipschitz probe and synthetic frames are the lab crate's.
+
+pub mod gpu;
+mod options;
+pub mod png;
+mod renderer;
+pub mod shaders;
+mod stats;
+pub mod uniforms;
+pub mod video;
+
+pub use options::RenderOptions;
+pub use renderer::{RenderOutput, Renderer, MAX_SIZE};
+pub use stats::EvalStats;

@@ -1,0 +1,225 @@
+//! The Rust side of the WGSL `Globals` block (`shaders/common/uniforms.wgsl`).
+//!
+//! A flat list of `vec4<f32>` (every value is an f32, flags are 0/1, counts are whole
+//! numbers) so the page packs the same bytes from a ParamFrame with one Float32Array. The
+//! offsets come from `repr(C)`; `tests/integration/render/shaders.rs` reflects the WGSL struct with
+//! naga and checks names, offsets and sizes against [`FIELDS`] (never hand-counted).
+
+use super::options::RenderOptions;
+use raybeat_core::frame::{ParamFrame, NUM_BANDS};
+use raybeat_core::scene::{LightKind, SceneDef, Tonemap, MAX_PARAMS};
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+use std::mem::{offset_of, size_of};
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Globals {
+    pub resolution: [f32; 4],
+    pub clock: [f32; 4],
+    pub cam_eye: [f32; 4],
+    pub cam_target: [f32; 4],
+    pub cam_up: [f32; 4],
+    pub levels: [f32; 4],
+    pub hits: [f32; 4],
+    pub hit_integrals: [f32; 4],
+    pub march: [f32; 4],
+    pub cone: [f32; 4],
+    pub shading: [f32; 4],
+    pub light0: [f32; 4],
+    pub light0_color: [f32; 4],
+    pub light1: [f32; 4],
+    pub light1_color: [f32; 4],
+    pub fog: [f32; 4],
+    pub glow: [f32; 4],
+    pub post: [f32; 4],
+    pub channels: [f32; 4],
+    pub params: [[f32; 4]; 4],
+    pub bands: [[f32; 4]; 16],
+}
+
+/// One documented field: name as in WGSL, byte offset and size, meaning per component,
+/// and where the value comes from.
+#[derive(Debug, Clone, Copy)]
+pub struct FieldDoc {
+    pub name: &'static str,
+    pub offset: usize,
+    pub size: usize,
+    pub meaning: &'static str,
+    pub source: &'static str,
+}
+
+macro_rules! field {
+    ($name:ident, $meaning:expr, $source:expr) => {
+        field!($name, 1, $meaning, $source)
+    };
+    ($name:ident, $vec4s:expr, $meaning:expr, $source:expr) => {
+        FieldDoc { name: stringify!($name), offset: offset_of!(Globals, $name), size: 16 * $vec4s, meaning: $meaning, source: $source }
+    };
+}
+
+pub const GLOBALS_SIZE: usize = size_of::<Globals>();
+
+pub const FIELDS: &[FieldDoc] = &[
+    field!(resolution, "x width px, y height px, z 1/width, w 1/height", "render size"),
+    field!(clock, "x song time s, y beat phase 0..1, z bar phase 0..1, w beat pulse", "frame.time, frame.beat"),
+    field!(cam_eye, "xyz eye, w tan(fov_y/2)", "frame.camera (rig)"),
+    field!(cam_target, "xyz look-at point, w 0", "frame.camera (rig)"),
+    field!(cam_up, "xyz up hint, w pixel angle 2 tan(fov_y/2)/height", "frame.camera, render size"),
+    field!(levels, "bass, mid, high, all level envelopes", "frame.levels"),
+    field!(hits, "bass, mid, high, all hit envelopes", "frame.hits"),
+    field!(hit_integrals, "bass, mid, high, all hit integrals (hit-seconds)", "frame.hit_integrals"),
+    field!(march, "x max steps, y hit threshold (pixel footprints), z max distance, w step scale (1/lipschitz, or 1 without relaxation)", "catalog look, scene lipschitz, RenderOptions"),
+    field!(cone, "x tile size px, y cone prepass on 0/1, z cone max steps, w stop factor", "RenderOptions"),
+    field!(shading, "x reflection bounces, y shadows 0/1, z AO 0/1, w shadow softness k", "catalog look, RenderOptions"),
+    field!(light0, "xyz unit direction towards the light, w intensity (0 = off)", "catalog look.lights[0]"),
+    field!(light0_color, "rgb colour, w kind (0 directional with shadows, 1 headlight at the eye)", "catalog look.lights[0]"),
+    field!(light1, "as light0", "catalog look.lights[1]"),
+    field!(light1_color, "as light0_color", "catalog look.lights[1]"),
+    field!(fog, "rgb fog colour, w density per unit (look.fog_density * visual.fog)", "catalog look, frame.visual.fog"),
+    field!(glow, "rgb glow colour * strength, w width in pixel footprints", "catalog look"),
+    field!(post, "x exposure (look * visual), y bloom threshold, z bloom intensity (look * visual.bloom / 0.5, 0 without bloom), w tone map 0 ACES 1 Reinhard", "catalog look, frame.visual, RenderOptions"),
+    field!(channels, "R, G, B enables 0/1, w fog enable 0/1", "frame.visual.channels"),
+    field!(params, 4, "16 scene parameters in catalog order, 4 per vec4 (param i = params[i/4][i%4]); unused = 0", "frame.params (rig)"),
+    field!(bands, 16, "64 spectrum bands, 4 per vec4", "frame.bands"),
+];
+
+fn finite_or(v: f32, fallback: f32) -> f32 {
+    if v.is_finite() {
+        v
+    } else {
+        fallback
+    }
+}
+
+fn v4(a: [f32; 3], w: f32) -> [f32; 4] {
+    [a[0], a[1], a[2], w]
+}
+
+fn flag(b: bool) -> f32 {
+    if b {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+impl Globals {
+    /// Pack a resolved frame (see `rig::Rig::resolve`) for `scene` at `width` x `height`.
+    /// Non-finite frame values are replaced (by 0, or the scene's default) so no NaN
+    /// reaches the GPU. Parameters missing from `frame.params` take their catalog default.
+    pub fn new(frame: &ParamFrame, scene: &SceneDef, width: u32, height: u32, opts: &RenderOptions) -> Globals {
+        let mut g = Globals::zeroed();
+        let (w, h) = (width.max(1) as f32, height.max(1) as f32);
+        g.resolution = [w, h, 1.0 / w, 1.0 / h];
+        let b = &frame.beat;
+        g.clock = [finite_or(frame.time as f32, 0.0), finite_or(b.phase, 0.0), finite_or(b.bar_phase, 0.0), finite_or(b.pulse, 0.0)];
+
+        let cam = &frame.camera;
+        let cam_ok = cam.eye.iter().chain(&cam.target).chain(&cam.up).all(|v| v.is_finite()) && cam.fov_y.is_finite();
+        let def = &scene.camera;
+        let (eye, target, up, fov) = if cam_ok && cam.fov_y > 0.0 && cam.eye != cam.target {
+            (cam.eye, cam.target, cam.up, cam.fov_y.clamp(0.01, 3.0))
+        } else {
+            (def.eye, def.target, def.up, def.fov_y_deg.to_radians())
+        };
+        let tan_half = (0.5 * fov).tan();
+        g.cam_eye = v4(eye, tan_half);
+        g.cam_target = v4(target, 0.0);
+        g.cam_up = v4(up, 2.0 * tan_half / h);
+        let clean = |a: [f32; 4]| a.map(|v| finite_or(v, 0.0));
+        g.levels = clean(frame.levels.as_array());
+        g.hits = clean(frame.hits.as_array());
+        g.hit_integrals = clean(frame.hit_integrals.as_array());
+
+        let look = &scene.look;
+        let max_steps = opts.max_steps.unwrap_or(look.max_steps).max(1);
+        let step_scale = match opts.step_scale {
+            Some(s) => s,
+            None if opts.relaxation => 1.0 / scene.lipschitz.max(1.0),
+            None => 1.0,
+        };
+        g.march = [max_steps as f32, opts.hit_px.unwrap_or(look.hit_px), opts.max_dist.unwrap_or(look.max_dist), step_scale];
+        g.cone = [opts.cone_tile.max(1) as f32, flag(opts.cone), opts.cone_steps as f32, opts.cone_stop];
+        g.shading = [opts.reflections.unwrap_or(look.reflections) as f32, flag(opts.shadows), flag(opts.ao), look.shadow_k];
+
+        let lights = [(&mut g.light0, &mut g.light0_color), (&mut g.light1, &mut g.light1_color)];
+        for (i, (l, c)) in lights.into_iter().enumerate() {
+            if let Some(ld) = look.lights.get(i) {
+                let dir = Vec3::from(ld.dir).try_normalize().unwrap_or(Vec3::Y);
+                *l = v4(dir.to_array(), ld.intensity);
+                *c = v4(ld.color, if ld.kind == LightKind::Headlight { 1.0 } else { 0.0 });
+            }
+        }
+        let vis = &frame.visual;
+        g.fog = v4(look.fog, look.fog_density * finite_or(vis.fog, 1.0).max(0.0));
+        let gs = look.glow_strength;
+        g.glow = [look.glow[0] * gs, look.glow[1] * gs, look.glow[2] * gs, look.glow_px];
+        let bloom = if opts.bloom { look.bloom_intensity * finite_or(vis.bloom, 0.5).max(0.0) / 0.5 } else { 0.0 };
+        let tonemap = match look.tonemap {
+            Tonemap::Aces => 0.0,
+            Tonemap::Reinhard => 1.0,
+        };
+        g.post = [look.exposure * finite_or(vis.exposure, 1.0).max(0.0), look.bloom_threshold, bloom, tonemap];
+        g.channels = vis.channels.map(flag);
+
+        for (i, p) in scene.params.iter().take(MAX_PARAMS).enumerate() {
+            let v = frame.params.get(&p.name).copied().filter(|v| v.is_finite()).unwrap_or(p.default);
+            g.params[i / 4][i % 4] = v.clamp(p.min, p.max);
+        }
+        for (i, v) in frame.bands.iter().take(NUM_BANDS).enumerate() {
+            g.bands[i / 4][i % 4] = finite_or(*v, 0.0);
+        }
+        g
+    }
+
+    pub fn as_bytes(&self) -> &[u8] {
+        bytemuck::bytes_of(self)
+    }
+}
+
+/// The field table as Markdown (docs/render.md embeds it; `raybeat scenes --globals` prints it).
+pub fn fields_markdown() -> String {
+    let mut s = String::from("| offset | size | field | meaning | source |\n|---:|---:|---|---|---|\n");
+    for f in FIELDS {
+        s.push_str(&format!("| {} | {} | `{}` | {} | {} |\n", f.offset, f.size, f.name, f.meaning, f.source));
+    }
+    s.push_str(&format!("\nTotal size: {GLOBALS_SIZE} bytes ({} floats).\n", GLOBALS_SIZE / 4));
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use raybeat_core::rig::Rig;
+    use raybeat_core::scene::catalog;
+    use std::collections::BTreeMap;
+
+    #[test]
+    fn fields_cover_the_struct_without_gaps() {
+        let mut end = 0;
+        for f in FIELDS {
+            assert_eq!(f.offset, end, "{} starts at {}", f.name, f.offset);
+            end = f.offset + f.size;
+        }
+        assert_eq!(end, GLOBALS_SIZE);
+    }
+
+    #[test]
+    fn params_are_packed_in_catalog_order_and_nan_never_reaches_the_gpu() {
+        let def = catalog().get("synthwave").unwrap();
+        let mut f = ParamFrame::silent(1.0);
+        Rig::for_scene(def).resolve(&mut f, &BTreeMap::new());
+        f.params.insert("line".into(), f32::NAN);
+        f.levels.bass = f32::INFINITY;
+        f.camera.eye[0] = f32::NAN;
+        let g = Globals::new(&f, def, 64, 32, &RenderOptions::default());
+        let floats: &[f32] = bytemuck::cast_slice(g.as_bytes());
+        assert!(floats.iter().all(|v| v.is_finite()));
+        let i = def.param_index("amplitude").unwrap();
+        assert_eq!(g.params[i / 4][i % 4], f.params["amplitude"]);
+        let j = def.param_index("line").unwrap();
+        assert_eq!(g.params[j / 4][j % 4], def.params[j].default);
+        assert_eq!(g.cam_eye[0], def.camera.eye[0], "bad camera falls back to the scene default");
+    }
+}

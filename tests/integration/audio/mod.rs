@@ -1,0 +1,9 @@
+mod analyzer;
+mod cli;
+mod decode;
+mod harmony;
+mod memory;
+mod onsets;
+mod real_music;
+mod scorer;
+mod tempo;

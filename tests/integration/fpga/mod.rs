@@ -1,0 +1,5 @@
+mod cli;
+mod model;
+mod unavailable;
+mod vectors;
+mod ws;

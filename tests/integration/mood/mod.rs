@@ -1,0 +1,4 @@
+mod csv;
+mod features;
+mod model;
+mod tracker;

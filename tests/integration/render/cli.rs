@@ -1,0 +1,121 @@
+//! `raybeat scenes` and `raybeat render` end to end through the binary: a PNG frame, a
+//! PNG sequence, an mp4 with audio via ffmpeg, and clear errors (exit 2 for bad input, a
+//! named missing ffmpeg).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn raybeat(args: &[&str], envs: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_raybeat"));
+    c.args(args).env("NODEVICE_SELECT", "1");
+    for (k, v) in envs {
+        c.env(k, v);
+    }
+    c.output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// True when the run failed only because there is no adapter (then the test says so).
+fn no_adapter(o: &Output) -> bool {
+    let e = stderr(o);
+    if !o.status.success() && e.contains("adapter") && std::env::var("RAYBEAT_REQUIRE_GPU").as_deref() != Ok("1") {
+        eprintln!("SKIPPED: {e}");
+        return true;
+    }
+    false
+}
+
+#[test]
+fn scenes_lists_every_catalog_scene_with_its_parameters() {
+    let o = raybeat(&["scenes"], &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for s in &raybeat_core::scene::catalog().scenes {
+        assert!(out.contains(&s.name), "{} missing", s.name);
+        for p in &s.params {
+            assert!(out.contains(&p.name), "{}.{} missing", s.name, p.name);
+        }
+    }
+    let j = raybeat(&["scenes", "--json"], &[]);
+    let parsed: raybeat_core::scene::Catalog = serde_json::from_slice(&j.stdout).unwrap();
+    assert_eq!(&parsed, raybeat_core::scene::catalog());
+}
+
+#[test]
+fn render_writes_one_png_frame_of_the_requested_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("frame.png");
+    let o = raybeat(&["render", "--scene", "metaballs", "--time", "1.5", "--size", "64x36", "--out", out.to_str().unwrap()], &[]);
+    if no_adapter(&o) {
+        return;
+    }
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (64, 36));
+}
+
+#[test]
+fn render_writes_a_png_sequence_into_a_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let seq = format!("{}/seq/", dir.path().display());
+    let o = raybeat(&["render", "--scene", "lattice", "--size", "32x18", "--fps", "10", "--duration", "0.3", "--out", &seq], &[]);
+    if no_adapter(&o) {
+        return;
+    }
+    assert!(o.status.success(), "{}", stderr(&o));
+    let n = std::fs::read_dir(Path::new(&seq)).unwrap().count();
+    assert_eq!(n, 3);
+    assert!(Path::new(&seq).join("frame_000002.png").exists());
+}
+
+#[test]
+fn render_mp4_muxes_the_demo_song_audio_through_ffmpeg() {
+    if Command::new("ffmpeg").arg("-version").output().is_err() {
+        eprintln!("SKIPPED: ffmpeg not installed");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("v.mp4");
+    let o = raybeat(&["render", "--scene", "synthwave", "--demo", "--size", "64x36", "--fps", "10", "--duration", "1.0", "--out", out.to_str().unwrap()], &[]);
+    if no_adapter(&o) {
+        return;
+    }
+    assert!(o.status.success(), "{}", stderr(&o));
+    let probe = Command::new("ffprobe")
+        .args(["-v", "error", "-show_entries", "stream=codec_type,nb_frames", "-of", "csv=p=0"])
+        .arg(&out)
+        .output();
+    if let Ok(p) = probe {
+        let s = String::from_utf8_lossy(&p.stdout);
+        assert!(s.contains("video,10"), "ffprobe: {s}");
+        assert!(s.contains("audio"), "no audio stream: {s}");
+    }
+}
+
+#[test]
+fn missing_ffmpeg_is_reported_by_name_before_rendering() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("v.mp4");
+    let o = raybeat(&["render", "--duration", "0.1", "--out", out.to_str().unwrap()], &[("RAYBEAT_FFMPEG", "/nonexistent/ffmpeg")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("install the Debian package ffmpeg"), "{}", stderr(&o));
+}
+
+#[test]
+fn bad_render_arguments_exit_with_code_2_and_say_why() {
+    let cases: [(&[&str], &str); 5] = [
+        (&["render", "--scene", "nope", "--out", "x.png"], "unknown scene"),
+        (&["render", "--size", "12", "--out", "x.png"], "--size"),
+        (&["render", "--size", "0x10", "--out", "x.png"], "--size"),
+        (&["render", "--out", "x.gif"], "--out"),
+        (&["render", "--param", "glow", "--out", "x.png"], "--param"),
+    ];
+    for (args, needle) in cases {
+        let o = raybeat(args, &[]);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    }
+}

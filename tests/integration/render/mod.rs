@@ -1,0 +1,5 @@
+mod cli;
+mod cone;
+mod golden;
+mod shaders;
+mod stability;
