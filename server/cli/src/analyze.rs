@@ -5,8 +5,8 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use raybeat_lab::midi_truth::midi_truth;
 use raybeat_lab::score;
-use raybeat_core::audio::{analyze, decode_file, demo_song, AnalyzerConfig, DecodedAudio};
-use raybeat_core::pipeline::analyze_frames;
+use raybeat_core::audio::{run_analyzer, decode_file, demo_song, AnalyzerConfig, DecodedAudio};
+use raybeat_core::pipeline::frames_with_mood;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -70,7 +70,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     let mut progress = |p: f32| bar.set_position((p * 1000.0) as u64);
     // The mood tracker only changes the frames' mood fields, so the summary (beats, onsets,
     // tempo) is the same either way; it runs only when the frames are written.
-    let song = if args.frames.is_some() { analyze_frames(&audio, &cfg, &mut progress)? } else { analyze(&audio, &cfg, &mut progress)? };
+    let song = if args.frames.is_some() { frames_with_mood(&audio, &cfg, &mut progress)? } else { run_analyzer(&audio, &cfg, &mut progress)? };
     bar.finish_and_clear();
     if let Some(path) = &args.frames {
         let f = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;

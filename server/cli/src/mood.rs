@@ -129,7 +129,7 @@ fn analyze(args: &MoodArgs) -> anyhow::Result<()> {
     } else {
         anyhow::bail!(raybeat_core::Error::bad_input("mood", "give an audio FILE or --demo (or a subcommand: train, features, eval)"));
     };
-    let m = raybeat_core::mood::song::analyze_mono_with(&audio.mono(), audio.sample_rate, &model.weights)?;
+    let m = raybeat_core::mood::song::mood_of_mono_with(&audio.mono(), audio.sample_rate, &model.weights)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&m)?);
     } else {

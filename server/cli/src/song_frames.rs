@@ -44,7 +44,7 @@ pub fn load_song(song: Option<&Path>, demo: bool) -> anyhow::Result<Option<Song>
     let cfg = AnalyzerConfig::default();
     let bar = ProgressBar::new(100).with_message("analysing");
     bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {percent}%").expect("static template"));
-    let analysis = raybeat_core::pipeline::analyze_frames(&audio, &cfg, &mut |p| bar.set_position((p.clamp(0.0, 1.0) * 100.0) as u64))?;
+    let analysis = raybeat_core::pipeline::frames_with_mood(&audio, &cfg, &mut |p| bar.set_position((p.clamp(0.0, 1.0) * 100.0) as u64))?;
     bar.finish_and_clear();
     let wav = raybeat_core::audio::decode::encode_wav_i16(&audio);
     Ok(Some(Song { analysis, fps: cfg.fps, wav }))

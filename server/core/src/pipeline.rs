@@ -2,9 +2,11 @@
 //! The rig (scene parameters, camera) is applied per consumer afterwards, because each
 //! client or render can use its own scene and overrides.
 //!
-//! Offline ([`analyze_frames`]) and live ([`LivePipeline::push`]) step the mood tracker the
-//! same way: each frame's tempo, then the audio up to the frame's end, then the mood read;
-//! tests/integration/pipeline/live.rs checks that their frames are identical.
+//! [`analyze_song`] is the one entry point for a whole song (frames with mood, plus the
+//! song's mood summary); [`frames_with_mood`] is its frames alone. Offline and live
+//! ([`LivePipeline::push`]) step the mood tracker the same way: each frame's tempo, then
+//! the audio up to the frame's end, then the mood read; tests/integration/pipeline/live.rs
+//! checks that their frames are identical.
 
 use crate::audio::analyzer::{Analyzer, AnalyzerConfig, SongAnalysis};
 use crate::audio::decode::DecodedAudio;
@@ -102,8 +104,8 @@ fn frame_end(k: u64, sample_rate: u32, fps: f32) -> u64 {
 
 /// Offline frames of a decoded song: the analyzer, then the mood tracker over the same
 /// samples in frame-sized steps, so each frame's mood only depends on audio before it.
-pub fn analyze_frames(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> crate::Result<SongAnalysis> {
-    let mut analysis = crate::audio::analyzer::analyze(audio, cfg, &mut |p| progress(p * 0.8))?;
+pub fn frames_with_mood(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> crate::Result<SongAnalysis> {
+    let mut analysis = crate::audio::analyzer::run_analyzer(audio, cfg, &mut |p| progress(p * 0.8))?;
     let mono = audio.mono();
     let mut tracker = MoodTracker::new(audio.sample_rate);
     let mut fed = 0usize;
@@ -124,12 +126,13 @@ pub fn analyze_frames(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut
     Ok(analysis)
 }
 
-/// [`analyze_frames`] plus the song-level mood summary (the library shows it per song).
+/// Analyse a whole song: [`frames_with_mood`] plus the song-level mood summary (the library
+/// shows it per song). This is the entry point for a song; the live input is [`LivePipeline`].
 pub fn analyze_song(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> crate::Result<SongData> {
-    let analysis = analyze_frames(audio, cfg, &mut |p| progress(p * 0.95))?;
+    let analysis = frames_with_mood(audio, cfg, &mut |p| progress(p * 0.95))?;
     let tempo: Vec<TempoReading> = analysis.frames.iter().map(TempoReading::of).collect();
     let model = &crate::mood::model::ModelFile::shipped().weights;
-    let mood = crate::mood::song::analyze_with_tempo(&audio.mono(), audio.sample_rate, model, &tempo, cfg.fps).ok();
+    let mood = crate::mood::song::mood_with_tempo(&audio.mono(), audio.sample_rate, model, &tempo, cfg.fps).ok();
     progress(1.0);
     Ok(SongData { analysis, mood })
 }

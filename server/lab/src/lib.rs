@@ -5,7 +5,7 @@
 //! * [`mood`]   the mood data set, its evaluation, baselines and method comparisons
 //! * [`render`] image metrics, the Lipschitz probe and synthetic frames for render tests
 //! * [`fpga`]   the f32 WGSL reference of the FPGA GPU and the RTL test vectors
-//! * [`bench`]  the `raybeat bench` benchmarks
+//! * [`bench`](mod@bench)  the `raybeat bench` benchmarks
 //! * [`stats`]  small statistics shared by the benches (median)
 
 pub mod bench;

@@ -4,7 +4,7 @@
 use crate::support::signals as audio_support;
 
 use audio_support::{clicks, silence, sine};
-use raybeat_core::audio::{analyze, demo_song, Analyzer, AnalyzerConfig, DecodedAudio};
+use raybeat_core::audio::{run_analyzer, demo_song, Analyzer, AnalyzerConfig, DecodedAudio};
 use raybeat_core::audio::harmony::HarmonyConfig;
 use raybeat_core::audio::onset::OnsetConfig;
 use raybeat_core::audio::tempo_induction::TempoConfig;
@@ -12,7 +12,7 @@ use raybeat_core::frame::{FRAME_VERSION, NUM_BANDS, WAVEFORM_POINTS};
 use raybeat_core::Error;
 
 fn offline(a: &DecodedAudio, cfg: &AnalyzerConfig) -> raybeat_core::audio::SongAnalysis {
-    analyze(a, cfg, &mut |_| {}).unwrap()
+    run_analyzer(a, cfg, &mut |_| {}).unwrap()
 }
 
 #[test]
@@ -99,7 +99,7 @@ fn sub_frame_audio_gives_one_padded_frame() {
 
 #[test]
 fn zero_length_audio_is_bad_input() {
-    let r = analyze(&silence(44_100, 2, 0.0), &AnalyzerConfig::default(), &mut |_| {});
+    let r = run_analyzer(&silence(44_100, 2, 0.0), &AnalyzerConfig::default(), &mut |_| {});
     assert!(matches!(r, Err(Error::BadInput { .. })), "{r:?}");
 }
 

@@ -244,7 +244,7 @@ fn corrupted_files_of_every_format_decode_or_fail_as_bad_input_and_analyse_to_fi
                 Ok(a) => {
                     decoded += 1;
                     assert!(a.interleaved.iter().all(|v| v.is_finite()), "{name} case {case}: non-finite sample");
-                    match raybeat_core::audio::analyze(&a, &cfg, &mut |_| {}) {
+                    match raybeat_core::audio::run_analyzer(&a, &cfg, &mut |_| {}) {
                         Ok(s) => assert!(s.frames.iter().all(|f| f.all_finite()), "{name} case {case}: non-finite frame"),
                         Err(e) => assert!(e.is_bad_input(), "{name} case {case}: analysis failed with {e:?}"),
                     }

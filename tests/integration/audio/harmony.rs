@@ -6,7 +6,7 @@ use crate::support::signals as audio_support;
 
 use audio_support::{beat_times, clicks};
 use raybeat_lab::score::beat_f;
-use raybeat_core::audio::{analyze, AnalyzerConfig, DecodedAudio};
+use raybeat_core::audio::{run_analyzer, AnalyzerConfig, DecodedAudio};
 
 /// Clicks on every eighth note of 100 BPM (`on_amp` on the quarter notes, `off_amp` between
 /// them), plus soft held tones whose pitch changes on every quarter note (crossfaded over
@@ -33,10 +33,10 @@ fn eighth_clicks_with_chord_changes_on_the_beat(sr: u32, secs: f64, start: f64, 
 
 fn check(on_amp: f32, off_amp: f32) {
     let (audio, quarters) = eighth_clicks_with_chord_changes_on_the_beat(44_100, 30.0, 0.25, on_amp, off_amp);
-    let on = analyze(&audio, &AnalyzerConfig::default(), &mut |_| {}).unwrap();
+    let on = run_analyzer(&audio, &AnalyzerConfig::default(), &mut |_| {}).unwrap();
     let mut cfg = AnalyzerConfig::default();
     cfg.harmony.enabled = false;
-    let off = analyze(&audio, &cfg, &mut |_| {}).unwrap();
+    let off = run_analyzer(&audio, &cfg, &mut |_| {}).unwrap();
     // the scored span: after the 10 s the estimator and the cue need to settle
     let late = |b: &[f64]| b.iter().copied().filter(|t| *t > 10.0).collect::<Vec<_>>();
     let truth = late(&quarters);
@@ -63,7 +63,7 @@ fn chord_changes_on_the_beat_win_over_louder_off_beat_clicks() {
     // the onsets alone, at the right tempo (a lock turns the harmonic cue off), pick the off-beat
     let (audio, quarters) = eighth_clicks_with_chord_changes_on_the_beat(44_100, 30.0, 0.25, 0.4, 0.6);
     let cfg = AnalyzerConfig { lock_bpm: Some(100.0), ..AnalyzerConfig::default() };
-    let locked = analyze(&audio, &cfg, &mut |_| {}).unwrap();
+    let locked = run_analyzer(&audio, &cfg, &mut |_| {}).unwrap();
     let late: Vec<f64> = locked.beats.iter().copied().filter(|t| *t > 10.0).collect();
     let truth: Vec<f64> = quarters.into_iter().filter(|t| *t > 10.0).collect();
     let f = beat_f(&truth, &late);

@@ -7,7 +7,7 @@ use crate::support::signals as audio_support;
 use audio_support::clicks;
 use raybeat_core::audio::onset::{onset_hop, OnsetConfig};
 use raybeat_lab::score::onset_f;
-use raybeat_core::audio::{analyze, demo_song, Analyzer, AnalyzerConfig};
+use raybeat_core::audio::{run_analyzer, demo_song, Analyzer, AnalyzerConfig};
 
 /// Irregular click times (no tempo to lean on), 150-700 ms apart.
 fn click_times() -> Vec<f64> {
@@ -26,7 +26,7 @@ fn clicks_give_one_onset_each_within_one_hop_at_every_sample_rate() {
     let truth = click_times();
     for sr in [8_000u32, 22_050, 44_100, 48_000, 96_000] {
         let secs = truth.last().unwrap() + 1.0;
-        let s = analyze(&clicks(sr, secs, &truth, 0.5), &AnalyzerConfig::default(), &mut |_| {}).unwrap();
+        let s = run_analyzer(&clicks(sr, secs, &truth, 0.5), &AnalyzerConfig::default(), &mut |_| {}).unwrap();
         let hop_s = onset_hop(sr, OnsetConfig::default().hops_per_window) as f64 / sr as f64;
         let errs: Vec<f64> = s.onsets.iter().zip(&truth).map(|(o, t)| o - t).collect();
         println!("{sr} Hz: {} onsets, mean error {:.2} ms", s.onsets.len(), errs.iter().sum::<f64>() / errs.len().max(1) as f64 * 1e3);
@@ -41,14 +41,14 @@ fn clicks_give_one_onset_each_within_one_hop_at_every_sample_rate() {
 fn onset_times_do_not_depend_on_the_frame_rate() {
     let truth = click_times();
     let a = clicks(44_100, 12.0, &truth, 0.5);
-    let at = |fps| analyze(&a, &AnalyzerConfig { fps, ..Default::default() }, &mut |_| {}).unwrap().onsets;
+    let at = |fps| run_analyzer(&a, &AnalyzerConfig { fps, ..Default::default() }, &mut |_| {}).unwrap().onsets;
     assert_eq!(at(30.0), at(120.0));
 }
 
 #[test]
 fn quiet_clicks_at_minus_40_db_are_still_found() {
     let truth = click_times();
-    let s = analyze(&clicks(44_100, 12.0, &truth, 0.01), &AnalyzerConfig::default(), &mut |_| {}).unwrap();
+    let s = run_analyzer(&clicks(44_100, 12.0, &truth, 0.01), &AnalyzerConfig::default(), &mut |_| {}).unwrap();
     assert!(onset_f(&truth, &s.onsets).f_measure > 0.95, "{:?}", s.onsets);
 }
 
@@ -83,7 +83,7 @@ fn causal_onset_reports_arrive_within_detection_latency_plus_one_frame() {
 #[test]
 fn demo_song_onsets_score_above_0_9() {
     let d = demo_song();
-    let s = analyze(&d.audio, &AnalyzerConfig::default(), &mut |_| {}).unwrap();
+    let s = run_analyzer(&d.audio, &AnalyzerConfig::default(), &mut |_| {}).unwrap();
     let p = onset_f(&d.onsets, &s.onsets);
     println!("demo onsets: {p:?}");
     assert!(p.f_measure > 0.9, "{p:?}");
@@ -127,7 +127,7 @@ fn whitening_finds_soft_notes_between_loud_clicks() {
         let (audio, notes, truth) = soft_notes_between_loud_clicks(44_100, amp);
         let mut cfg = AnalyzerConfig::default();
         cfg.onset.whiten_s = whiten_s;
-        let s = analyze(&audio, &cfg, &mut |_| {}).unwrap();
+        let s = run_analyzer(&audio, &cfg, &mut |_| {}).unwrap();
         let found = notes.iter().filter(|t| s.onsets.iter().any(|o| (o - *t).abs() < 0.025)).count();
         (found, notes.len(), onset_f(&truth, &s.onsets).precision)
     };

@@ -11,7 +11,7 @@
 use raybeat_core::audio::decode::decode_file;
 use raybeat_lab::midi_truth::midi_truth;
 use raybeat_lab::score::{beat_f, continuity, onset_f};
-use raybeat_core::audio::{analyze, AnalyzerConfig, DecodedAudio};
+use raybeat_core::audio::{run_analyzer, AnalyzerConfig, DecodedAudio};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -79,7 +79,7 @@ fn rendered_midi_songs_score_against_their_midi_ground_truth() {
     for (mid, wav) in &songs {
         let truth = midi_truth(&std::fs::read(mid).unwrap(), 0.03).unwrap();
         let audio = decode_file(wav).unwrap();
-        let s = analyze(&audio, &cfg, &mut |_| {}).unwrap();
+        let s = run_analyzer(&audio, &cfg, &mut |_| {}).unwrap();
         let bf = beat_f(&truth.beats, &s.beats);
         let c = continuity(&truth.beats, &s.beats);
         let of = onset_f(&truth.onsets, &s.onsets).f_measure;
@@ -152,7 +152,7 @@ fn tiled_amen_break_gives_its_tempo_and_beats() {
     let tiled = DecodedAudio { interleaved, ..a.clone() };
     let beat = loop_s / 4.0;
     let truth: Vec<f64> = (0..80).map(|i| i as f64 * beat).collect();
-    let s = analyze(&tiled, &AnalyzerConfig::default(), &mut |_| {}).unwrap();
+    let s = run_analyzer(&tiled, &AnalyzerConfig::default(), &mut |_| {}).unwrap();
     let bpm = 60.0 / beat;
     let f = beat_f(&truth, &s.beats);
     let c = continuity(&truth, &s.beats);

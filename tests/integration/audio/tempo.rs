@@ -5,10 +5,10 @@ use crate::support::signals as audio_support;
 
 use audio_support::{beat_times, clicks};
 use raybeat_lab::score::{beat_f, continuity};
-use raybeat_core::audio::{analyze, demo_song, AnalyzerConfig};
+use raybeat_core::audio::{run_analyzer, demo_song, AnalyzerConfig};
 
 fn run(a: &raybeat_core::audio::DecodedAudio, cfg: &AnalyzerConfig) -> raybeat_core::audio::SongAnalysis {
-    analyze(a, cfg, &mut |_| {}).unwrap()
+    run_analyzer(a, cfg, &mut |_| {}).unwrap()
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! and valence.
 
 use raybeat_core::mood::affect::{energy, valence};
-use raybeat_core::mood::analyze_mono;
+use raybeat_core::mood::mood_of_mono;
 use raybeat_core::mood::features::Features;
 use raybeat_core::mood::song::features_of;
 
@@ -122,7 +122,7 @@ fn a_song_analysis_has_a_timeline_of_ten_second_sections() {
         x.extend(more);
     }
     x.truncate(SR as usize * 25);
-    let m = analyze_mono(&x, SR).unwrap();
+    let m = mood_of_mono(&x, SR).unwrap();
     assert_eq!(m.timeline.len(), 3, "0-10, 10-20, 20-25 s");
     assert_eq!(m.timeline[2].start_s, 20.0);
     assert!((m.timeline[2].end_s - 25.0).abs() < 0.1);
@@ -133,8 +133,8 @@ fn a_song_analysis_has_a_timeline_of_ten_second_sections() {
 
 #[test]
 fn too_short_or_too_coarse_audio_is_a_bad_input_error() {
-    assert!(analyze_mono(&vec![0.0; 1000], SR).unwrap_err().is_bad_input());
-    assert!(analyze_mono(&vec![0.0; 100_000], 4000).unwrap_err().is_bad_input());
+    assert!(mood_of_mono(&vec![0.0; 1000], SR).unwrap_err().is_bad_input());
+    assert!(mood_of_mono(&vec![0.0; 100_000], 4000).unwrap_err().is_bad_input());
 }
 
 /// Regression for the mood tempo's octave error: the window autocorrelation read the demo
@@ -143,7 +143,7 @@ fn too_short_or_too_coarse_audio_is_a_bad_input_error() {
 #[test]
 fn the_demo_timeline_reads_the_demo_tempo_in_every_section() {
     let demo = raybeat_core::audio::demo_song();
-    let m = raybeat_core::mood::analyze_song(&demo.audio).expect("mood of the demo");
+    let m = raybeat_core::mood::mood_of_song(&demo.audio).expect("mood of the demo");
     let segs = &demo.tempo_segments;
     let mut checked = 0;
     for s in &m.timeline {

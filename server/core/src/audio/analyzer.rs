@@ -2,7 +2,7 @@
 //!
 //! Everything is driven sample by sample from one counter, so the frames depend only on the
 //! samples, never on how they were chunked: a live stream pushed in 7-sample pieces and a
-//! whole file pushed at once give bit-identical frames. The offline [`analyze`] is exactly
+//! whole file pushed at once give bit-identical frames. The offline [`run_analyzer`] is exactly
 //! `new` + `push` + `finish`.
 //!
 //! Timing: frame `k` covers samples `[floor(k sr / fps), floor((k+1) sr / fps))`, its `time` is
@@ -795,9 +795,10 @@ pub struct SongAnalysis {
     pub channels: u16,
 }
 
-/// Offline analysis: the same streaming Analyzer over the whole file, then `finish`.
-/// `progress` receives 0..1.
-pub fn analyze(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> Result<SongAnalysis> {
+/// The streaming Analyzer run over a whole decoded song, then `finish`: the audio features
+/// and the song's beat, downbeat and onset lists, without mood. Most callers want
+/// [`crate::analyze_song`] (this plus the mood tracker). `progress` receives 0..1.
+pub fn run_analyzer(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut dyn FnMut(f32)) -> Result<SongAnalysis> {
     audio.validate("audio")?;
     let mut an = Analyzer::new(audio.sample_rate, audio.channels, cfg.clone())?;
     let chunk = 1 << 16;

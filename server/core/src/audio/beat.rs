@@ -1,7 +1,7 @@
 //! Causal beat tracker: predicts the next beat from the phase of recent onsets and emits it
 //! when the clock reaches it, so beats are reported on time rather than after the fact.
 //!
-//! Each onset hop, for the current period `P` (from [`super::tempo`] or the user's lock) the
+//! Each onset hop, for the current period `P` (from [`super::tempo_induction`] or the user's lock) the
 //! tracker scores every candidate position `j` of the latest beat within the last period by
 //! `sum_k decay^k * oss(j - k P)` over the last `profile_beats` beats (fractional positions
 //! interpolated), smooths the scores circularly, and takes the best as the anchor of a beat

@@ -17,6 +17,6 @@ pub mod onset;
 pub mod spectrum;
 pub mod tempo_induction;
 
-pub use analyzer::{analyze, Analyzer, AnalyzerConfig, SongAnalysis};
+pub use analyzer::{run_analyzer, Analyzer, AnalyzerConfig, SongAnalysis};
 pub use decode::{decode_bytes, decode_file, encode_wav_i16, DecodedAudio};
 pub use demo::{demo_song, DemoSong};

@@ -51,11 +51,11 @@ pub struct KeyMethod {
 
 impl KeyMethod {
     /// Krumhansl-Kessler on the plain sum of the frame chromas (the method before the
-    /// comparison in docs/mood.md).
+    /// comparison in docs/notes/mood-tried.md).
     pub const PLAIN_KK: KeyMethod = KeyMethod { profiles: Profiles::KRUMHANSL_KESSLER, log_compress: false, frame_normalise: false };
 
     /// What the features use: the learned profiles on the plain sum, chosen because they
-    /// scored best on the training pieces (cross-validated by piece; docs/mood.md).
+    /// scored best on the training pieces (cross-validated by piece; docs/notes/mood-tried.md).
     pub const SHIPPED: KeyMethod = KeyMethod { profiles: Profiles::LEARNED, ..KeyMethod::PLAIN_KK };
 
     /// Sum frame chromas into one vector with a maximum of 1 (all zeros for silence).

@@ -26,5 +26,5 @@ pub mod selector;
 pub mod song;
 pub mod tracker;
 
-pub use song::{analyze_mono, analyze_song, Section, SongMood};
+pub use song::{mood_of_mono, mood_of_song, Section, SongMood};
 pub use tracker::MoodTracker;

@@ -78,10 +78,10 @@ pub fn features_of(mono: &[f32], sample_rate: u32) -> Result<Features> {
 }
 
 /// Mood of a mono signal with the given model.
-pub fn analyze_mono_with(mono: &[f32], sample_rate: u32, model: &Mlp) -> Result<SongMood> {
+pub fn mood_of_mono_with(mono: &[f32], sample_rate: u32, model: &Mlp) -> Result<SongMood> {
     check_input(mono, sample_rate)?;
     let (tempo, fps) = song_readings(mono, sample_rate)?;
-    analyze_with_tempo(mono, sample_rate, model, &tempo, fps)
+    mood_with_tempo(mono, sample_rate, model, &tempo, fps)
 }
 
 fn check_input(mono: &[f32], sample_rate: u32) -> Result<()> {
@@ -97,7 +97,7 @@ fn check_input(mono: &[f32], sample_rate: u32) -> Result<()> {
 
 /// Mood of a mono signal whose Analyzer frames were already computed (their tempo readings
 /// at `tempo_fps` frames per second), so a song is not tracked twice.
-pub fn analyze_with_tempo(mono: &[f32], sample_rate: u32, model: &Mlp, tempo: &[TempoReading], tempo_fps: f32) -> Result<SongMood> {
+pub fn mood_with_tempo(mono: &[f32], sample_rate: u32, model: &Mlp, tempo: &[TempoReading], tempo_fps: f32) -> Result<SongMood> {
     check_input(mono, sample_rate)?;
     let (frames, fr) = frames_of(mono, sample_rate);
     let song = summarize(&frames, fr, window_tempo(tempo));
@@ -128,11 +128,11 @@ pub fn analyze_with_tempo(mono: &[f32], sample_rate: u32, model: &Mlp, tempo: &[
 }
 
 /// Mood of a mono signal with the shipped model.
-pub fn analyze_mono(mono: &[f32], sample_rate: u32) -> Result<SongMood> {
-    analyze_mono_with(mono, sample_rate, &super::model::ModelFile::shipped().weights)
+pub fn mood_of_mono(mono: &[f32], sample_rate: u32) -> Result<SongMood> {
+    mood_of_mono_with(mono, sample_rate, &super::model::ModelFile::shipped().weights)
 }
 
 /// Mood of decoded audio (mixed to mono) with the shipped model.
-pub fn analyze_song(audio: &crate::audio::decode::DecodedAudio) -> Result<SongMood> {
-    analyze_mono(&audio.mono(), audio.sample_rate)
+pub fn mood_of_song(audio: &crate::audio::decode::DecodedAudio) -> Result<SongMood> {
+    mood_of_mono(&audio.mono(), audio.sample_rate)
 }

@@ -1,6 +1,6 @@
 //! The tempo the mood features use: the Analyzer's beat tracker, summarised over a window.
 //!
-//! Why not the window's own autocorrelation ([`super::tempo`]): that estimator has no
+//! Why not the window's own autocorrelation (`raybeat_lab::mood::autocorr_tempo`, in the lab crate): that estimator has no
 //! octave check, so a groove whose kick repeats every two beats reads at half tempo. The
 //! built-in demo song (120 then 140 BPM) read 60 and 70 BPM, which pulled its valence down
 //! and its label from happy to angry. The Analyzer's tracker (comb over four beat lags, an

@@ -5,7 +5,7 @@
 use anyhow::Context;
 use clap::Args;
 use raybeat_core::audio::decode::{encode_wav, WavFormat};
-use raybeat_core::audio::{analyze, decode_file, demo_song, AnalyzerConfig, DecodedAudio};
+use raybeat_core::audio::{run_analyzer, decode_file, demo_song, AnalyzerConfig, DecodedAudio};
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::Instant;
@@ -77,7 +77,7 @@ fn bench(args: &BenchAnalysisArgs, path: &std::path::Path) -> anyhow::Result<()>
     let mut frames = 0;
     for _ in 0..runs {
         let t = Instant::now();
-        let s = analyze(&audio, &cfg, &mut |_| {})?;
+        let s = run_analyzer(&audio, &cfg, &mut |_| {})?;
         analyse_t.push(t.elapsed().as_secs_f64());
         frames = s.frames.len();
     }

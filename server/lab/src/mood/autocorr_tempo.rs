@@ -6,7 +6,7 @@
 //! (120 BPM at 22050 Hz / 512 = 21.53 frames). The autocorrelation of a spiky onset
 //! strength then splits the beat's peak between lags 21 and 22, while twice the period
 //! (43.07 frames) lands on a whole lag and keeps its full height, so the half tempo won
-//! (docs/mood.md, the ignored click-track test before this module). A Gaussian of a few tens
+//! (docs/notes/mood-tried.md; an ignored click-track test showed it before this module). A Gaussian of a few tens
 //! of milliseconds widens every peak to a few frames, so an integer lag always sits near the
 //! top; a parabola through the best lag and its neighbours then gives the fractional period.
 

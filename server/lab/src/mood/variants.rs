@@ -1,7 +1,7 @@
 //! Method comparison on the TRAINING renderings only: tempo and key variants scored against
 //! the rendered tempo and the score key, so the shipped methods are chosen without looking
 //! at the held-out pieces. Rows with `split=test` are skipped before their audio is read.
-//! `raybeat mood variants data/mood/renders.csv` prints the tables docs/mood.md quotes.
+//! `raybeat mood variants data/mood/renders.csv` prints the tables docs/notes/mood-tried.md quotes.
 
 use super::corpus::{read_raw_s16_stereo, Table, RENDER_SAMPLE_RATE};
 use super::autocorr_tempo::{tempo_with, TempoMethod};
