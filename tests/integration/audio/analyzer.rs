@@ -5,9 +5,9 @@ use crate::support::signals as audio_support;
 
 use audio_support::{clicks, silence, sine};
 use raybeat_core::audio::{run_analyzer, demo_song, Analyzer, AnalyzerConfig, DecodedAudio};
-use raybeat_core::audio::harmony::HarmonyConfig;
-use raybeat_core::audio::onset::OnsetConfig;
-use raybeat_core::audio::tempo_induction::TempoConfig;
+use raybeat_core::audio::HarmonyConfig;
+use raybeat_core::audio::OnsetConfig;
+use raybeat_core::audio::TempoConfig;
 use raybeat_core::frame::{FRAME_VERSION, NUM_BANDS, WAVEFORM_POINTS};
 use raybeat_core::Error;
 

@@ -5,7 +5,7 @@
 use crate::support::signals as audio_support;
 
 use audio_support::clicks;
-use raybeat_core::audio::onset::{onset_hop, OnsetConfig};
+use raybeat_core::audio::{onset_hop, OnsetConfig};
 use raybeat_lab::score::onset_f;
 use raybeat_core::audio::{run_analyzer, demo_song, Analyzer, AnalyzerConfig};
 

@@ -4,19 +4,27 @@
 
 pub mod analyzer;
 pub mod decimate;
-pub mod beat;
+mod beat;
 pub mod decode;
 pub mod demo;
-pub mod downbeat;
-pub mod envelope;
-pub mod fast_ln;
+mod downbeat;
+mod envelope;
+mod fast_ln;
 pub mod harmony;
-pub mod lanes;
-pub mod lfo;
-pub mod onset;
+mod lanes;
+mod lfo;
+mod onset;
 pub mod spectrum;
-pub mod tempo_induction;
+mod tempo_induction;
 
 pub use analyzer::{run_analyzer, Analyzer, AnalyzerConfig, SongAnalysis};
+// The stages' settings, as `AnalyzerConfig` holds them (the stages themselves are private).
+pub use beat::BeatConfig;
+pub use downbeat::DownbeatConfig;
+pub use envelope::TransientConfig;
+pub use harmony::HarmonyConfig;
+pub use lfo::{LfoConfig, SequencerConfig};
+pub use onset::{onset_hop, OnsetConfig};
+pub use tempo_induction::TempoConfig;
 pub use decode::{decode_bytes, decode_file, encode_wav_i16, DecodedAudio};
 pub use demo::{demo_song, DemoSong};
