@@ -1,134 +1,148 @@
-//! A small SVG line chart for the bench commands: one polyline per series, each point
-//! labelled (e.g. by the setting that produced it). No plotting dependency: the charts are
-//! a few dozen elements, and the SVG opens in any browser.
+//! The data of a bench chart: title, axis labels, one series of labelled points per line,
+//! written as JSON. scripts/charts/draw.py (matplotlib) draws the SVG and PNG beside it;
+//! [`Chart::write`] runs it when python3 with matplotlib is there and otherwise prints the
+//! command.
 
 use raybeat_core::Error;
-use std::fmt::Write;
-use std::path::Path;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 
-pub struct Series {
-    pub name: String,
-    /// (x, y, label)
-    pub points: Vec<(f64, f64, String)>,
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct Point {
+    pub x: f64,
+    pub y: f64,
+    /// e.g. the setting that produced the point
+    pub label: String,
 }
 
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct Series {
+    pub name: String,
+    pub points: Vec<Point>,
+}
+
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 pub struct Chart {
     pub title: String,
     pub x_label: String,
     pub y_label: String,
+    /// What the point labels are (the title of the chart's marker key).
+    pub label_name: String,
+    /// The command that produced the data.
+    pub source: String,
     pub series: Vec<Series>,
 }
 
-const COLOURS: [&str; 6] = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"];
+/// scripts/charts/draw.py in this checkout.
+pub fn draw_script() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/charts/draw.py")
+}
+
+/// The data file for `--chart PATH`: PATH with the extension .json (so an old `F.svg` still works).
+pub fn data_path(path: &Path) -> PathBuf {
+    path.with_extension("json")
+}
+
+/// The command line that produced this run, for a chart's `source`.
+pub fn this_command() -> String {
+    std::env::args().collect::<Vec<_>>().join(" ")
+}
 
 impl Chart {
-    pub fn svg(&self) -> String {
-        let (cw, ch, m) = (640.0, 400.0, 60.0);
-        let all = || self.series.iter().flat_map(|s| s.points.iter());
-        let (xmin, xmax) = span(all().map(|p| p.0));
-        let (ymin, ymax) = span(all().map(|p| p.1));
-        let x = |v: f64| m + (v - xmin) / (xmax - xmin) * (cw - 2.0 * m);
-        let y = |v: f64| ch - m - (v - ymin) / (ymax - ymin) * (ch - 2.0 * m);
-        let mut s = String::new();
-        // Writing to a String cannot fail.
-        let _ = writeln!(s, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{cw}" height="{ch}" font-family="sans-serif" font-size="11">"#);
-        let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-        let _ = writeln!(s, r#"<text x="{}" y="20" text-anchor="middle" font-size="13">{}</text>"#, cw / 2.0, esc(&self.title));
-        let _ = writeln!(s, r#"<line x1="{m}" y1="{}" x2="{}" y2="{}" stroke="black"/>"#, ch - m, cw - m, ch - m);
-        let _ = writeln!(s, r#"<line x1="{m}" y1="{m}" x2="{m}" y2="{}" stroke="black"/>"#, ch - m);
-        let _ = writeln!(s, r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#, cw / 2.0, ch - 20.0, esc(&self.x_label));
-        let _ = writeln!(s, r#"<text x="15" y="{}" transform="rotate(-90 15 {})" text-anchor="middle">{}</text>"#, ch / 2.0, ch / 2.0, esc(&self.y_label));
-        for i in 0..=4 {
-            let xv = xmin + (xmax - xmin) * i as f64 / 4.0;
-            let yv = ymin + (ymax - ymin) * i as f64 / 4.0;
-            let _ = writeln!(s, r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, x(xv), ch - m + 15.0, tick(xv));
-            let _ = writeln!(s, r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#, m - 5.0, y(yv) + 4.0, tick(yv));
-        }
-        for (k, ser) in self.series.iter().enumerate() {
-            let c = COLOURS[k % COLOURS.len()];
-            let line: Vec<String> = ser.points.iter().map(|p| format!("{:.1},{:.1}", x(p.0), y(p.1))).collect();
-            let _ = writeln!(s, r#"<polyline fill="none" stroke="{c}" stroke-width="2" points="{}"/>"#, line.join(" "));
-            for p in &ser.points {
-                let _ = writeln!(
-                    s,
-                    r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{c}"/><text x="{:.1}" y="{:.1}" fill="{c}">{}</text>"#,
-                    x(p.0),
-                    y(p.1),
-                    x(p.0) + 4.0,
-                    y(p.1) - 4.0,
-                    esc(&p.2)
-                );
-            }
-            let _ = writeln!(s, r#"<text x="{}" y="{}" fill="{c}">{}</text>"#, cw - m - 110.0, m + 15.0 * k as f64, esc(&ser.name));
-        }
-        s.push_str("</svg>\n");
-        s
-    }
-
-    pub fn write(&self, path: &Path) -> raybeat_core::Result<()> {
+    /// Writes the data to [`data_path`]`(path)` and returns that path.
+    pub fn write_data(&self, path: &Path) -> raybeat_core::Result<PathBuf> {
+        let path = data_path(path);
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| Error::user_file(dir, e))?;
         }
-        std::fs::write(path, self.svg()).map_err(|e| Error::user_file(path, e))
+        let mut text = serde_json::to_string_pretty(self).expect("a chart serializes");
+        text.push('\n');
+        std::fs::write(&path, text).map_err(|e| Error::user_file(&path, e))?;
+        Ok(path)
     }
-}
 
-/// The axis range: 0 up to 5% above the largest value when all are positive, else the data
-/// range padded by 5%; never empty.
-fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite()) {
-        lo = lo.min(v);
-        hi = hi.max(v);
+    /// Writes the data, then draws it with scripts/charts/draw.py (SVG and PNG beside the
+    /// data) if python3 and matplotlib are there; otherwise prints the command to run. Only
+    /// a failure to write the data is an error.
+    pub fn write(&self, path: &Path) -> raybeat_core::Result<()> {
+        let data = self.write_data(path)?;
+        println!("chart data: {}", data.display());
+        let script = draw_script();
+        let drawn = std::process::Command::new("python3").arg(&script).arg(&data).status();
+        match drawn {
+            Ok(s) if s.success() => {}
+            _ => println!("chart not drawn (needs python3 with matplotlib: pip install -r scripts/requirements.txt); to draw it: python3 {} {}", script.display(), data.display()),
+        }
+        Ok(())
     }
-    if !lo.is_finite() {
-        return (0.0, 1.0);
-    }
-    let lo = if lo >= 0.0 { 0.0 } else { lo - 0.05 * (hi - lo) };
-    let hi = if hi > lo { hi + 0.05 * (hi - lo) } else { lo + 1.0 };
-    (lo, hi)
-}
-
-fn tick(v: f64) -> String {
-    let a = v.abs();
-    if a >= 100.0 || a == 0.0 {
-        format!("{v:.0}")
-    } else if a >= 1.0 {
-        format!("{v:.1}")
-    } else {
-        format!("{v:.3}")
-    }
-}
-
-fn esc(t: &str) -> String {
-    t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn every_point_is_drawn_inside_the_plot_and_text_is_escaped() {
-        let c = Chart {
-            title: "a < b".into(),
-            x_label: "x".into(),
-            y_label: "y".into(),
-            series: vec![Series { name: "s".into(), points: vec![(1.0, 2.0, "p1".into()), (3.0, 0.5, "p2".into())] }],
-        };
-        let svg = c.svg();
-        assert!(svg.contains("a &lt; b"));
-        assert_eq!(svg.matches("<circle").count(), 2);
-        for cap in svg.split("cx=\"").skip(1) {
-            let v: f64 = cap.split('"').next().unwrap().parse().unwrap();
-            assert!((60.0..=580.0).contains(&v), "x {v} outside the plot");
+    fn chart() -> Chart {
+        Chart {
+            title: "a < b \"quoted\"".into(),
+            x_label: "ms per frame".into(),
+            y_label: "error".into(),
+            label_name: "max steps".into(),
+            source: "raybeat bench render --sweep menger".into(),
+            series: vec![
+                Series { name: "hit 2 px".into(), points: vec![Point { x: 1537.2, y: 44.905, label: "32".into() }, Point { x: 1739.3, y: 44.862, label: "64".into() }] },
+                Series { name: "hit 1 px".into(), points: vec![Point { x: 1698.4, y: 0.0, label: "32".into() }, Point { x: 1e-9, y: -3.5, label: "64".into() }] },
+            ],
         }
     }
 
     #[test]
-    fn a_flat_or_empty_series_still_gives_a_valid_range() {
-        assert_eq!(span([].into_iter()), (0.0, 1.0));
-        let (lo, hi) = span([5.0, 5.0].into_iter());
-        assert!(hi > lo);
+    fn the_data_file_round_trips_and_holds_every_point() {
+        let dir = tempfile::tempdir().unwrap();
+        // An old-style .svg name still gets the data file, in a folder that did not exist.
+        let written = chart().write_data(&dir.path().join("charts/c.svg")).unwrap();
+        assert_eq!(written, dir.path().join("charts/c.json"));
+        let text = std::fs::read_to_string(&written).unwrap();
+        let back: Chart = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, chart());
+        // What draw.py reads: every point of every series with x, y and its label.
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let pts: Vec<(f64, f64, &str)> = v["series"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|s| s["points"].as_array().unwrap())
+            .map(|p| (p["x"].as_f64().unwrap(), p["y"].as_f64().unwrap(), p["label"].as_str().unwrap()))
+            .collect();
+        assert_eq!(pts, vec![(1537.2, 44.905, "32"), (1739.3, 44.862, "64"), (1698.4, 0.0, "32"), (1e-9, -3.5, "64")]);
+        assert_eq!(v["series"][1]["name"], "hit 1 px");
+    }
+
+    #[test]
+    fn the_committed_docs_charts_parse_as_chart_data() {
+        let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/charts");
+        for name in ["render-error-vs-time.json", "fpga-fidelity-vs-ff.json"] {
+            let c: Chart = serde_json::from_str(&std::fs::read_to_string(docs.join(name)).unwrap()).unwrap();
+            assert_eq!(c.series.iter().map(|s| s.points.len()).sum::<usize>(), 24, "{name}");
+            assert!(c.series.iter().flat_map(|s| &s.points).all(|p| p.x.is_finite() && p.y.is_finite()));
+        }
+    }
+
+    /// draw.py draws SVG and PNG beside the data; skipped where python3 with matplotlib is
+    /// missing (scripts/test.sh installs it from scripts/requirements.txt).
+    #[test]
+    fn the_draw_script_writes_svg_and_png_beside_the_data() {
+        let ok = std::process::Command::new("python3").args(["-c", "import matplotlib"]).output().map(|o| o.status.success()).unwrap_or(false);
+        if !ok {
+            eprintln!("skipped: python3 with matplotlib not found");
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let data = chart().write_data(&dir.path().join("c.json")).unwrap();
+        let out = std::process::Command::new("python3").arg(draw_script()).arg(&data).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let svg = std::fs::read_to_string(dir.path().join("c.svg")).unwrap();
+        assert!(svg.contains("<svg"));
+        let png = std::fs::read(dir.path().join("c.png")).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     }
 }

@@ -11,7 +11,7 @@ use raybeat_fpga::sdf::FpgaScene;
 use raybeat_core::size::parse_size;
 use std::time::Instant;
 
-use super::chart::{Chart, Series};
+use super::chart::{this_command, Chart, Point, Series};
 use crate::stats::median;
 
 #[derive(Args, Debug)]
@@ -31,8 +31,9 @@ pub struct BenchArgs {
     /// Also run yosys for the cell counts of the fidelity table.
     #[arg(long)]
     pub synth: bool,
-    /// Write an SVG chart of the fidelity table: hit-mask disagreement against yosys
-    /// flip-flop bits (with --synth) or against fraction bits, one line per scene.
+    /// Write the chart of the fidelity table: hit-mask disagreement against yosys
+    /// flip-flop bits (with --synth) or against fraction bits, one line per scene; its data
+    /// to this path (as .json), and SVG + PNG beside it where python3 has matplotlib.
     #[arg(long)]
     pub chart: Option<std::path::PathBuf>,
 }
@@ -196,7 +197,7 @@ fn bench_fidelity(w: u32, h: u32, synth: bool, chart: Option<&std::path::Path>) 
             // x: the flip-flop bits yosys counts when asked for, else the fraction width
             let ff = yosys.as_deref().and_then(|l| field_after(l, "ff"));
             if !synth || ff.is_some() {
-                points.push((ff.unwrap_or(f64::from(frac)), 100.0 * (1.0 - agree as f64 / n), format!("{frac} bits")));
+                points.push(Point { x: ff.unwrap_or(f64::from(frac)), y: 100.0 * (1.0 - agree as f64 / n), label: frac.to_string() });
             }
             println!(
                 "| {} | {frac} | {:.2}% | {:.5} | {:.2} | {f32_steps:.2} |{cells}",
@@ -215,10 +216,11 @@ fn bench_fidelity(w: u32, h: u32, synth: bool, chart: Option<&std::path::Path>) 
             title: format!("FPGA model against f32 WGSL, {w}x{h}: hit-mask disagreement against hardware"),
             x_label: x_label.into(),
             y_label: "pixels whose hit/miss differs (%)".into(),
+            label_name: "fraction bits".into(),
+            source: this_command(),
             series,
         };
         c.write(path)?;
-        println!("chart: {}", path.display());
     }
     Ok(())
 }

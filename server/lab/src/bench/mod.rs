@@ -6,7 +6,7 @@
 //!   attributes the cone on/off differences)
 //! * [`fpga`]     the Verilator model's speed, cycles against cores, fidelity against f32
 //! * [`server`]   WebSocket load against a real server on loopback
-//! * [`chart`]    the line charts the benches write
+//! * [`chart`]    the chart data the benches write (drawn by scripts/charts/draw.py)
 
 pub mod analysis;
 pub mod chart;

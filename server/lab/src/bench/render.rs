@@ -1,6 +1,7 @@
 //! `raybeat bench render`: per scene, cone marching on against off (median ms per frame,
 //! SDF evaluations per pixel per pass, image difference), and a sweep of max steps and hit
-//! threshold against a converged reference (error against time, written as an SVG chart).
+//! threshold against a converged reference (error against time: the chart's data as JSON,
+//! drawn to SVG and PNG by scripts/charts/draw.py).
 
 use clap::Args;
 use crate::render::compare;
@@ -12,7 +13,7 @@ use raybeat_core::{Error, ParamFrame};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use super::chart::{Chart, Series};
+use super::chart::{this_command, Chart, Point, Series};
 use crate::stats::median;
 
 #[derive(Args, Debug)]
@@ -28,10 +29,11 @@ pub struct BenchRenderArgs {
     /// Song time of the synthetic frame.
     #[arg(long, default_value_t = 4.0)]
     pub time: f64,
-    /// Also sweep max steps x hit threshold on this scene and write an SVG chart.
+    /// Also sweep max steps x hit threshold on this scene and write the chart: its data to
+    /// --chart (as .json), and SVG + PNG beside it where python3 has matplotlib.
     #[arg(long)]
     pub sweep: Option<String>,
-    #[arg(long, default_value = "docs/render-error-vs-time.svg")]
+    #[arg(long, default_value = "docs/charts/render-error-vs-time.json")]
     pub chart: PathBuf,
     /// Cone tile size K in pixels.
     #[arg(long, default_value_t = RenderOptions::default().cone_tile)]
@@ -178,9 +180,8 @@ fn sweep(r: &mut Renderer, scene: &str, w: u32, h: u32, a: &BenchRenderArgs) -> 
             points.push((hit, steps, ms, d.mean_abs));
         }
     }
-    write_chart(&a.chart, scene, w, h, &points)?;
     println!();
-    println!("chart: {}", a.chart.display());
+    write_chart(&a.chart, scene, w, h, &points)?;
     Ok(())
 }
 
@@ -193,13 +194,15 @@ fn write_chart(path: &PathBuf, scene: &str, w: u32, h: u32, pts: &[(f32, u32, f6
         .iter()
         .map(|hit| Series {
             name: format!("hit {hit} px"),
-            points: pts.iter().filter(|p| p.0 == *hit).map(|p| (p.2, p.3, p.1.to_string())).collect(),
+            points: pts.iter().filter(|p| p.0 == *hit).map(|p| Point { x: p.2, y: p.3, label: p.1.to_string() }).collect(),
         })
         .collect();
     let chart = Chart {
         title: format!("{scene} {w}x{h}: error against frame time (max steps 32..256)"),
         x_label: "ms per frame".into(),
         y_label: "mean abs error (1/255)".into(),
+        label_name: "max steps".into(),
+        source: this_command(),
         series,
     };
     chart.write(path)?;
