@@ -5,6 +5,7 @@
 //! * [`frame`]    `ParamFrame`, the one wire type every consumer reads
 //! * [`mood`]     features, key/mode, energy/valence, the 2-10-3 MLP, the six configurations
 //! * [`scene`]    the scene catalog (parameters, ranges, default drivers)
+//! * [`signal`]   the frame signals a mapping reads ("hits.bass", "lfo:sway", ...)
 //! * [`rig`]      how frame signals drive scene parameters and the camera
 //! * [`pipeline`] Analyzer + mood tracker: [`analyze_song`] (offline) and [`LivePipeline`]
 
@@ -15,6 +16,7 @@ pub mod mood;
 pub mod pipeline;
 pub mod rig;
 pub mod scene;
+pub mod signal;
 pub mod size;
 
 pub use error::{Error, Result};

@@ -7,10 +7,9 @@
 //! back or jumping more than a second) restarts it at the target.
 
 mod camera;
-mod source;
 
 pub use camera::resolve_camera;
-pub use source::{Group, Source};
+use crate::signal::Source;
 
 use crate::error::{Error, Result};
 use crate::frame::ParamFrame;

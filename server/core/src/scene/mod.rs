@@ -188,7 +188,7 @@ impl Catalog {
                 if !(p.min <= p.default && p.default <= p.max) {
                     return Err(Error::bad_input(what(&format!("params.{}", p.name)), "default outside [min, max]"));
                 }
-                crate::rig::Source::parse(&p.driver.source)
+                crate::signal::Source::parse(&p.driver.source)
                     .map_err(|e| Error::bad_input(what(&format!("params.{}.driver.source", p.name)), e.to_string()))?;
             }
         }

@@ -1,4 +1,5 @@
-//! Frame signals a mapping can read, parsed from strings like "hits.bass".
+//! Frame signals a mapping can read, parsed from strings like "hits.bass". The scene
+//! catalog checks its default drivers with [`Source::parse`]; the rig reads the values.
 
 use crate::frame::{Groups, ParamFrame, NUM_BANDS};
 use std::fmt;
