@@ -1,13 +1,21 @@
 # rtl/Makefile: lint, test, synth and the simulation harness of the raybeat GPU.
 #   make lint                    verilator --lint-only -Wall over every top (all scenes)
 #   make test                    float vectors (4 widths) + many-pixel frames vs the Rust model
+#   make check-scenes            scenes/scene_defs.vh is what scenes/scenes.json generates (lint and test run it)
+#   make scene-defs              regenerate scenes/scene_defs.vh from scenes/scenes.json
 #   make synth SCENE=box [CORES=4] [FRAC=18]   yosys statistics of one scene's GPU
 #   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0] [SPLIT=2000] [PGO=1]   build the harness, print its path
-# Builds go to ../target/fpga-sim, shared with the server's model cache (server/fpga/src/model.rs).
+# Builds go to ../target/fpga-sim, shared with the server's model cache (server/fpga/src/model.rs);
+# every target that writes there creates it first (BUILD=dir moves it).
 SHELL := /bin/bash
 VERILATOR ?= verilator
 YOSYS ?= yosys
-SCENES := box crosses box_minus_sphere shapes menger sierpinski
+PYTHON ?= python3
+# The scene table is scenes/scenes.json: "name:id" pairs read from it, never typed here.
+SCENE_GEN := $(PYTHON) scenes/gen_scene_defs.py
+SCENE_IDS := $(shell $(SCENE_GEN) --make)
+$(if $(SCENE_IDS),,$(error cannot read the scene table: '$(SCENE_GEN) --make' failed))
+SCENES := $(foreach p,$(SCENE_IDS),$(firstword $(subst :, ,$(p))))
 SCENE ?= box
 CORES ?= 4
 FRAC ?= 18
@@ -20,24 +28,32 @@ SPLIT ?= 2000
 # PGO=1: also profile-guided C++ (gcc): build instrumented, render a 160x120 frame of the
 # source camera, rebuild with the profile (three compiles; about 6% fewer CPU seconds).
 PGO ?= 0
-scene_id = $(strip $(if $(filter box,$(1)),0,$(if $(filter crosses,$(1)),1,$(if $(filter box_minus_sphere,$(1)),2,$(if $(filter shapes,$(1)),3,$(if $(filter menger,$(1)),4,$(if $(filter sierpinski,$(1)),5,bad)))))))
+# $(call scene_id,NAME): the id scenes.json gives NAME, "bad" for a name it does not list
+scene_id = $(or $(patsubst $(strip $(1)):%,%,$(filter $(strip $(1)):%,$(SCENE_IDS))),bad)
 INC := -Ifloat -Icommon -Ivector -Isdf -Iscenes -Imarch -Itop
 SRC := $(wildcard float/*.v common/*.v vector/*.v sdf/*.v scenes/*.v march/*.v top/*.v)
 BUILD ?= ../target/fpga-sim
 VEC := ../tests/vectors
 
-.PHONY: lint test test-float test-gpu test-gpu-all synth sim
-lint:
-	@for s in $(SCENES); do \
-	  $(VERILATOR) --lint-only -Wall lint.vlt $(INC) $(SRC) --top-module raybeat_top -GSCENE=$$(case $$s in box) echo 0;; crosses) echo 1;; box_minus_sphere) echo 2;; shapes) echo 3;; menger) echo 4;; sierpinski) echo 5;; esac) || exit 1; \
+.PHONY: lint test test-float test-gpu test-gpu-all synth sim check-scenes scene-defs
+check-scenes:
+	@$(SCENE_GEN) --check
+
+scene-defs:
+	@$(SCENE_GEN)
+
+lint: check-scenes
+	@for p in $(SCENE_IDS); do \
+	  $(VERILATOR) --lint-only -Wall lint.vlt $(INC) $(SRC) --top-module raybeat_top -GSCENE=$${p#*:} || { echo "lint: scene $${p%%:*} failed"; exit 1; }; \
 	done
-	@for f in 10 14 23; do $(VERILATOR) --lint-only -Wall lint.vlt +define+FP_FRAC=$$f $(INC) $(SRC) --top-module raybeat_top -GSCENE=4 || exit 1; done
+	@for f in 10 14 23; do $(VERILATOR) --lint-only -Wall lint.vlt +define+FP_FRAC=$$f $(INC) $(SRC) --top-module raybeat_top -GSCENE=$(call scene_id,menger) || exit 1; done
 	@$(VERILATOR) --lint-only --timing -Wall -Wno-DECLFILENAME -Wno-UNUSEDSIGNAL -Wno-BLKSEQ lint.vlt +define+TB_N=1 +define+TB_DIR=\"x\" $(INC) tb/tb_float.sv $(SRC) --top-module tb_float
-	@echo "lint: clean (6 scenes, 4 fraction widths; testbench with its unused-field and blocking-counter warnings waived)"
+	@echo "lint: clean ($(words $(SCENES)) scenes of scenes/scenes.json, 4 fraction widths; testbench with its unused-field and blocking-counter warnings waived)"
 
 # ---- float blocks against the Rust model's vectors, bit for bit
 FLOAT_WIDTHS := 18 10 14 23
 test-float:
+	@mkdir -p $(BUILD)
 	@for f in $(FLOAT_WIDTHS); do \
 	  n=$$(wc -l < $(VEC)/float_f$$f/add.hex); \
 	  $(VERILATOR) --binary -O1 --x-assign fast -Wno-fatal lint.vlt +define+FP_FRAC=$$f +define+TB_N=$$n +define+TB_DIR=\"$(abspath $(VEC))/float_f$$f\" \
@@ -51,6 +67,7 @@ test-float:
 GPU_CASES ?= $(VEC)/gpu/box_c4.regs $(VEC)/gpu/box_c2_cap_shade.regs $(VEC)/gpu/menger_c4.regs
 test-gpu:
 	@test -n "$(GPU_CASES)" || { echo "no GPU vectors in $(VEC)/gpu"; exit 1; }
+	@mkdir -p $(BUILD)
 	@for r in $(GPU_CASES); do \
 	  base=$${r%.regs}; name=$$(basename $$base); scene=$$(head -1 $$r | sed 's/^# scene //;s/ .*//'); cores=$$(head -1 $$r | sed 's/.*cores //'); \
 	  $(MAKE) -s sim SCENE=$$scene CORES=$$cores COPT=-O0 OBJ=$(BUILD)/sim_$${scene}_c$${cores}_f18_O0 >/dev/null || exit 1; \
@@ -63,7 +80,7 @@ test-gpu:
 	  echo "PASS gpu $$name: $$(wc -l < $$out) pixels and stats ($$stats) bit-exact with the software model"; \
 	done
 
-test: test-float test-gpu
+test: check-scenes test-float test-gpu
 
 test-gpu-all:
 	@$(MAKE) -s test-gpu GPU_CASES="$(wildcard $(VEC)/gpu/*.regs)"

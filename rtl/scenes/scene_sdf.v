@@ -2,15 +2,10 @@
 `include "scene_defs.vh"
 // scene_sdf: the distance field of scene SCENE (a build-time parameter, so a build holds
 // only that scene's hardware). Scene parameters p0..p3 and the repetition power come from
-// the registers. Latency `SCENE_LAT(SCENE).
-//   0 box:              box of half-size p0
-//   1 crosses:          infinite crosses of half-width p0 repeated every 2^rep
-//   2 box_minus_sphere: box of half-size p0 minus a sphere of radius p1
-//   3 shapes:           (box p0 intersected with sphere p1) united with the plane y = -p2
-//   4 menger:           Menger sponge of half-size 1, `MENGER_LEVELS levels
-//   5 sierpinski:       Sierpinski tetrahedron, `SIERP_LEVELS levels
+// the registers. Latency `SCENE_LAT(SCENE). The scenes, their ids and levels are those of
+// the table scenes/scenes.json (scene_defs.vh is generated from it).
 module scene_sdf #(
-    parameter integer SCENE = 0  // scene id, see scene_defs.vh
+    parameter integer SCENE = 0  // scene id: `SCENE_<NAME> of scene_defs.vh
 ) (
     input  wire               clk,      // clock
     input  wire               i_valid,  // point valid
@@ -53,9 +48,9 @@ module scene_sdf #(
       sdf_combine #(.OP(`SDF_OP_UNION), .LAT_A(LAT_I), .LAT_B(`SDF_PLANE_LAT)) u_u (
           .clk(clk), .i_valid((LAT_I >= `SDF_PLANE_LAT) ? vi : vp), .i_a(di), .i_b(dp), .o_valid(o_valid), .o_d(o_d));
     end else if (SCENE == `SCENE_MENGER) begin : g_menger
-      sdf_menger #(.LEVELS(`MENGER_LEVELS)) u (.clk(clk), .i_valid(i_valid), .i_p(i_p), .o_valid(o_valid), .o_d(o_d));
+      sdf_menger #(.LEVELS(`SCENE_MENGER_LEVELS)) u (.clk(clk), .i_valid(i_valid), .i_p(i_p), .o_valid(o_valid), .o_d(o_d));
     end else begin : g_sierpinski
-      sdf_sierpinski #(.LEVELS(`SIERP_LEVELS)) u (.clk(clk), .i_valid(i_valid), .i_p(i_p), .o_valid(o_valid), .o_d(o_d));
+      sdf_sierpinski #(.LEVELS(`SCENE_SIERPINSKI_LEVELS)) u (.clk(clk), .i_valid(i_valid), .i_p(i_p), .o_valid(o_valid), .o_d(o_d));
     end
   endgenerate
 endmodule

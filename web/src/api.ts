@@ -17,6 +17,8 @@ async function check(res: Response): Promise<Response> {
 export const api = {
   songs: async (): Promise<SongInfo[]> => (await check(await fetch('/api/songs'))).json(),
   scenes: async (): Promise<Catalog> => (await check(await fetch('/api/scenes'))).json(),
+  // the FPGA scene table (rtl/scenes/scenes.json); web/src/fpga.ts types and checks it
+  fpgaScenes: async (): Promise<unknown> => (await check(await fetch('/api/fpga/scenes'))).json(),
   params: async (): Promise<ParamsView> => (await check(await fetch('/api/params'))).json(),
   patchParams: async (patch: object): Promise<ParamsView> =>
     (await check(await fetch('/api/params', { method: 'PATCH', headers: { 'content-type': 'application/json' }, body: JSON.stringify(patch) }))).json(),

@@ -3,17 +3,44 @@
 // height u16 LE, frame index u64 LE, then width x height x 3 RGB bytes — and JSON
 // `stats` / `error` messages.
 
-// WebGPU scenes with an FPGA twin (names FpgaScene::parse in server/fpga/src/sdf.rs takes).
-// The others show the box, the source design's own scene, rather than an error.
-const FPGA_TWINS: Record<string, string> = {
-  lattice: 'lattice',
-  cube_minus_sphere: 'cube_minus_sphere',
-  menger: 'menger',
-  sierpinski: 'sierpinski',
-};
+import { api } from './api';
 
-export function fpgaSceneFor(scene: string | undefined): string {
-  return (scene !== undefined && FPGA_TWINS[scene]) || 'box';
+// The FPGA scene table: rtl/scenes/scenes.json (its "fields" say what each field means),
+// served by GET /api/fpga/scenes. The page fetches it once at start.
+export interface FpgaSceneRow {
+  name: string;
+  id: number;
+  aliases: string[];
+  webgpu_scene: string | null;
+  same_geometry: boolean;
+  levels: number | null;
+  rtl_latency: string;
+  description: string;
+}
+export interface FpgaSceneTable {
+  default_scene: string;
+  scenes: FpgaSceneRow[];
+}
+
+// Fetches the table; a failure is an Error that says which request failed and why.
+export async function loadFpgaScenes(): Promise<FpgaSceneTable> {
+  let t: FpgaSceneTable;
+  try {
+    t = (await api.fpgaScenes()) as FpgaSceneTable;
+  } catch (e) {
+    throw new Error(`cannot load the FPGA scene table (GET /api/fpga/scenes): ${e instanceof Error ? e.message : e}`);
+  }
+  if (!Array.isArray(t?.scenes) || typeof t.default_scene !== 'string' || !t.scenes.every((s) => typeof s?.name === 'string')) {
+    throw new Error('GET /api/fpga/scenes did not answer with the FPGA scene table (rtl/scenes/scenes.json)');
+  }
+  return t;
+}
+
+// The FPGA scene the view shows beside WebGPU scene `scene`: the row whose webgpu_scene it
+// is, else the table's default_scene (the box, the source design's own scene) rather than
+// an error.
+export function fpgaSceneFor(table: FpgaSceneTable, scene: string | undefined): string {
+  return table.scenes.find((s) => scene !== undefined && s.webgpu_scene === scene)?.name ?? table.default_scene;
 }
 
 export function startFpgaView(scene: string, canvas: HTMLCanvasElement, stats: HTMLElement): () => void {

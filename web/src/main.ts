@@ -4,7 +4,7 @@ import { initGpu } from './gpu';
 import { FrameSocket } from './net';
 import { Player } from './player';
 import { createRenderer, setRenderScale, type Renderer } from './renderer';
-import { fpgaSceneFor, startFpgaView } from './fpga';
+import { fpgaSceneFor, loadFpgaScenes, startFpgaView, type FpgaSceneTable } from './fpga';
 import { startMic } from './mic';
 import type { Catalog, ParamsView, SongInfo } from './types';
 import { drawSpectrum, el, renderParams, renderScenes, renderSongs, showGpuError, toast, updateReadouts } from './ui';
@@ -17,6 +17,18 @@ let renderer: Renderer | undefined;
 let stopMic: (() => void) | undefined;
 let stopFpga: (() => void) | undefined;
 let fpgaScene = '';
+// The FPGA scene table, fetched once at start-up; if that failed, the error the FPGA view shows.
+let fpgaScenes: FpgaSceneTable | Error = new Error('the FPGA scene table is not loaded yet');
+
+// Connects the FPGA view to the FPGA scene beside the page's scene, or shows why it cannot.
+const startFpga = () => {
+  if (fpgaScenes instanceof Error) {
+    el.fpgaStats.textContent = `FPGA model: ${fpgaScenes.message}`;
+    return;
+  }
+  fpgaScene = fpgaSceneFor(fpgaScenes, params?.scene);
+  stopFpga = startFpgaView(fpgaScene, el.fpgaCanvas, el.fpgaStats);
+};
 
 const refreshSongs = async () => {
   songs = await api.songs();
@@ -35,11 +47,10 @@ const socket = new FrameSocket(wsUrl, {
   onParams: (p) => {
     params = p;
     showParams();
-    // An open FPGA view follows the scene: reconnect when its twin changes.
-    if (stopFpga && fpgaSceneFor(p.scene) !== fpgaScene) {
+    // An open FPGA view follows the scene: reconnect when the FPGA scene beside it changes.
+    if (stopFpga && !(fpgaScenes instanceof Error) && fpgaSceneFor(fpgaScenes, p.scene) !== fpgaScene) {
       stopFpga();
-      fpgaScene = fpgaSceneFor(p.scene);
-      stopFpga = startFpgaView(fpgaScene, el.fpgaCanvas, el.fpgaStats);
+      startFpga();
     }
   },
   onProgress: (_song, _p, status) => {
@@ -124,14 +135,13 @@ el.mic.onclick = async () => {
   }
 };
 el.fpga.onclick = () => {
-  if (stopFpga) {
-    stopFpga();
+  if (!el.fpgaView.hidden) {
+    stopFpga?.();
     stopFpga = undefined;
     el.fpgaView.hidden = true;
   } else {
     el.fpgaView.hidden = false;
-    fpgaScene = fpgaSceneFor(params?.scene);
-    stopFpga = startFpgaView(fpgaScene, el.fpgaCanvas, el.fpgaStats);
+    startFpga();
   }
 };
 
@@ -152,10 +162,13 @@ window.onkeydown = (e) => {
   e.preventDefault();
 };
 
-// Start-up: catalog and songs first, the GPU in parallel; a missing GPU still leaves the UI.
-const [cat, list] = await Promise.all([api.scenes(), api.songs()]);
+// Start-up: catalog, songs and the FPGA scene table first, the GPU in parallel; a missing GPU
+// still leaves the UI, a missing FPGA table only the FPGA view (it shows the error).
+const [cat, list, fpgaTable] = await Promise.all([api.scenes(), api.songs(), loadFpgaScenes().catch((e: unknown) => (e instanceof Error ? e : new Error(String(e))))]);
 catalog = cat;
 songs = list;
+fpgaScenes = fpgaTable;
+if (fpgaScenes instanceof Error) console.error(fpgaScenes.message);
 params = await api.params();
 renderSongs(songs, 'demo');
 showParams();

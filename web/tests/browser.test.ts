@@ -133,8 +133,9 @@ describe('the page', () => {
   });
 
   it('shows the FPGA model frames beside the WebGPU view, following the live frames', async () => {
-    // synthwave has no FPGA twin: the view shows the box (its Verilator model is built on
-    // first use, about a minute on two cores, in the server's own data folder).
+    // no FPGA scene has synthwave as its webgpu_scene (rtl/scenes/scenes.json): the view
+    // shows the box (its Verilator model is built on first use, about a minute on two
+    // cores, in the server's own data folder).
     const res = await fetch(`${base}api/params`, { method: 'PATCH', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ scene: 'synthwave' }) });
     expect(res.status).toBe(200);
     await page.waitForFunction(() => (window as any).raybeat.socket.frames.at(1e9)?.frame.scene === 'synthwave', null, { timeout: 10000 });

@@ -2,8 +2,8 @@
 //!
 //! Routes (each listed once in [`ROUTES`], which also feeds the OpenAPI test):
 //! songs (`songs.rs`, library in `library.rs`), parameters (`params.rs`), the scene
-//! catalog, the WebSocket (`ws.rs`, messages in `protocol.rs`), the FPGA frame socket
-//! (`fpga_ws.rs`) and the built page (`web/dist`).
+//! catalog, the WebSocket (`ws.rs`, messages in `protocol.rs`), the FPGA scene table and
+//! frame socket (`fpga_ws.rs`) and the built page (`web/dist`).
 
 pub mod error;
 pub mod fpga_ws;
@@ -123,6 +123,7 @@ routes! {
     patch "/api/params" => params::patch_params,
     get "/api/openapi.json" => openapi::openapi_json,
     get "/api/ws" => ws::ws_handler,
+    get "/api/fpga/scenes" => fpga_scenes,
     get "/api/fpga/ws" => fpga_socket,
 }
 
@@ -162,8 +163,15 @@ async fn no_page() -> impl IntoResponse {
 
 #[derive(serde::Deserialize, utoipa::IntoParams)]
 pub struct FpgaQuery {
-    /// FPGA scene (box, lattice, cube_minus_sphere, menger, sierpinski, ...; see docs/fpga.md).
+    /// FPGA scene: a name, alias or webgpu_scene of `GET /api/fpga/scenes` (e.g. box, crosses, lattice).
     pub scene: String,
+}
+
+/// The FPGA scene table, as `rtl/scenes/scenes.json` declares it (names, ids, levels, the
+/// WebGPU scene each corresponds to): the page's FPGA view picks its scene from it.
+#[utoipa::path(get, path = "/api/fpga/scenes", responses((status = 200, description = "the FPGA scene table (rtl/scenes/scenes.json)")))]
+pub async fn fpga_scenes() -> Json<serde_json::Value> {
+    Json(raybeat_fpga::sdf::scene_table_json().clone())
 }
 
 /// Frames of the Verilator GPU model driven by the newest live ParamFrame (docs/fpga.md).

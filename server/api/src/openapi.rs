@@ -19,6 +19,7 @@ use utoipa::OpenApi;
         super::params::patch_params,
         openapi_json,
         super::ws::ws_handler,
+        super::fpga_scenes,
         super::fpga_socket,
     ),
     components(schemas(super::library::SongInfo, super::library::SongKind, super::params::ParamsView, super::params::ParamsPut, super::params::ParamsPatch, super::params::SceneSettings, super::error::ErrorBody))

@@ -1,4 +1,4 @@
-//! `raybeat fpga ...`: render a frame on the Verilator GPU model (or its software twin) and
+//! `raybeat fpga ...`: render a frame on the Verilator GPU model (or its software model) and
 //! write the RTL test vectors.
 
 use anyhow::Context;
@@ -39,13 +39,13 @@ pub enum FpgaCommand {
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Scene: box, crosses, box_minus_sphere, shapes, menger, sierpinski.
+    /// Scene: a name (or alias) of rtl/scenes/scenes.json, e.g. box, crosses, menger.
     #[arg(long)]
     pub scene: String,
     /// Song time in seconds (drives the frame the registers come from).
     #[arg(long, default_value_t = 0.0)]
     pub time: f64,
-    /// Analyse this song for the frame (mood, beat and the twin scene's rig drive it).
+    /// Analyse this song for the frame (mood, beat and the rig of the scene's WebGPU scene drive it).
     #[arg(long)]
     pub song: Option<PathBuf>,
     /// Use the bundled demo song.
@@ -71,8 +71,9 @@ pub struct RenderArgs {
 
 /// The registers for a render: the source camera, or those of the frame at `time` (of the
 /// song's pipeline with --song/--demo, else a silent frame). The camera comes from the rig
-/// of the scene's WebGPU twin, run over the seconds before `time` so its smoothing settles;
-/// box and shapes have no twin and take the source's eye orbiting the origin.
+/// of the scene's WebGPU scene where that has the same geometry
+/// ([`FpgaScene::webgpu_rig_scene`]), run over the seconds before `time` so its smoothing
+/// settles; box, shapes and the single Menger sponge take the source's eye orbiting the origin.
 fn registers(a: &RenderArgs, scene: FpgaScene, w: u32, h: u32) -> anyhow::Result<Registers> {
     if !a.time.is_finite() || a.time < 0.0 {
         return Err(Error::bad_input("--time", "must be a finite number of seconds >= 0").into());
@@ -82,8 +83,8 @@ fn registers(a: &RenderArgs, scene: FpgaScene, w: u32, h: u32) -> anyhow::Result
     }
     let song = load_song(a.song.as_deref(), a.demo)?;
     let frame_at = |t: f64| song.as_ref().map(|s| s.frame_at(t)).unwrap_or_else(|| ParamFrame::silent(t));
-    let frame = match scene.gpu_twin() {
-        Some(twin) => settled_frame(&mut Rig::for_scene(catalog().require(twin)?), frame_at, a.time, &BTreeMap::new()),
+    let frame = match scene.webgpu_rig_scene() {
+        Some(webgpu) => settled_frame(&mut Rig::for_scene(catalog().require(webgpu)?), frame_at, a.time, &BTreeMap::new()),
         None => {
             let mut f = frame_at(a.time);
             f.scene.clear();

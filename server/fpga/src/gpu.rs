@@ -1,4 +1,4 @@
-//! Software twin of the GPU (`rtl/march/`): the same ray generator, marching step, colour
+//! Software model of the GPU (`rtl/march/`): the same ray generator, marching step, colour
 //! and the re-entrant ring's scheduling, so it predicts every pixel *and* the cycle count of
 //! the RTL exactly. Generic over [`Arith`]: bit-exact with [`Fp`], IEEE with [`F32`](super::arith::F32).
 

@@ -1,8 +1,9 @@
 //! Pipeline latencies of the RTL (`rtl/float/fp_defs.vh`, `rtl/sdf/sdf_defs.vh`,
-//! `rtl/scenes/scene_defs.vh`), needed to model the ring's cycle count. The harness reports
+//! `rtl/scenes/scene_defs.vh`, generated from `rtl/scenes/scenes.json`, whose `rtl_latency`
+//! column [`scene`] models), needed to model the ring's cycle count. The harness reports
 //! the RTL's own trip length (`o_trip`) and `tests/integration/fpga/model.rs` checks the two agree.
 
-use super::sdf::{FpgaScene, SIERP_LEVELS};
+use super::sdf::FpgaScene;
 
 pub const ADD: u32 = 2;
 pub const MUL: u32 = 1;
@@ -30,23 +31,23 @@ const fn max(a: u32, b: u32) -> u32 {
 }
 
 /// Latency of a scene's SDF.
-pub const fn scene(s: FpgaScene) -> u32 {
+pub fn scene(s: FpgaScene) -> u32 {
     match s {
         FpgaScene::Box => BOX,
         FpgaScene::Crosses => WRAP + CROSS,
         FpgaScene::BoxMinusSphere => max(BOX, SPHERE),
         FpgaScene::Shapes => max(max(BOX, SPHERE), PLANE),
         FpgaScene::Menger => MENGER,
-        FpgaScene::Sierpinski => SIERP_LEVELS * SIERP_LEVEL + LEN + ADD,
+        FpgaScene::Sierpinski => s.levels().expect("scenes.json gives sierpinski its levels") * SIERP_LEVEL + LEN + ADD,
     }
 }
 
 /// One marching core: SDF, then the step (multiply and add).
-pub const fn core(s: FpgaScene) -> u32 {
+pub fn core(s: FpgaScene) -> u32 {
     scene(s) + MUL + ADD
 }
 
 /// Cycles of one trip round the ring: head register, ray generator, the cores.
-pub const fn trip(s: FpgaScene, cores: u32) -> u32 {
+pub fn trip(s: FpgaScene, cores: u32) -> u32 {
     1 + RAYGEN + cores * core(s)
 }

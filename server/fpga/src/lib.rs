@@ -1,4 +1,4 @@
-//! fpga: the ray-marching GPU's software twin and the driver of its Verilator model.
+//! fpga: the ray-marching GPU's bit-exact software model and the driver of its Verilator model.
 //!
 //! * [`float`]     bit-exact model of the RTL's 1.8.18 float (and other fraction widths)
 //! * [`arith`]     the arithmetic trait the model is written against (RTL float or f32)

@@ -128,13 +128,13 @@ impl Registers {
     /// lattice the eye also flies forward by `flight` speed x 60 units per song second, the
     /// source's fly-through, unless the frame was resolved by the lattice's own rig (which
     /// flies already). A frame resolved for another scene (its `scene` names a WebGPU scene
-    /// that is not this one's [`FpgaScene::gpu_twin`], e.g. synthwave while the FPGA shows the
+    /// that is not this one's [`FpgaScene::webgpu_rig_scene`], e.g. synthwave while the FPGA shows the
     /// box) carries a camera aimed elsewhere: [`Registers::orbit_camera`] replaces it. Frame
     /// size 320x240; callers may change it.
     pub fn from_frame(frame: &ParamFrame, scene: &str) -> Registers {
         let s = FpgaScene::parse(scene).unwrap_or(FpgaScene::Box);
-        let twin_frame = !frame.scene.is_empty() && s.gpu_twin() == Some(frame.scene.as_str());
-        let foreign = !frame.scene.is_empty() && !twin_frame;
+        let rig_frame = !frame.scene.is_empty() && s.webgpu_rig_scene() == Some(frame.scene.as_str());
+        let foreign = !frame.scene.is_empty() && !rig_frame;
         let (mut params, mut rep) = s.defaults();
         let get = |k: &str| frame.params.get(k).copied().filter(|v| v.is_finite() && *v > 0.0);
         match s {
@@ -155,7 +155,7 @@ impl Registers {
         let cam = if foreign { Registers::orbit_camera(s, frame.time) } else { frame.camera };
         let mut eye = cam.eye;
         let mut target = cam.target;
-        if s == FpgaScene::Crosses && !twin_frame {
+        if s == FpgaScene::Crosses && !rig_frame {
             let v = frame.visual.flight[0] * 60.0 * frame.time as f32;
             let f = normalize([0, 1, 2].map(|i| f64::from(target[i] - eye[i]))).unwrap_or([0.0, 0.0, -1.0]);
             for i in 0..3 {
@@ -284,7 +284,7 @@ mod tests {
     }
 
     #[test]
-    fn a_frame_resolved_for_a_scene_without_this_twin_gets_the_orbit_camera() {
+    fn a_frame_resolved_for_a_scene_other_than_this_ones_webgpu_rig_scene_gets_the_orbit_camera() {
         let mut f = ParamFrame::silent(3.0);
         f.scene = "synthwave".into();
         f.camera.eye = [0.0, 2.0, 40.0];
@@ -293,7 +293,7 @@ mod tests {
         let orbit = Registers::orbit_camera(FpgaScene::Box, 3.0);
         assert_eq!(r.eye, orbit.eye);
         assert_ne!(Registers::orbit_camera(FpgaScene::Box, 4.0).eye, orbit.eye, "the orbit moves with song time");
-        // the twin's own camera is kept: sierpinski frames drive the FPGA sierpinski
+        // its webgpu_rig_scene's camera is kept: sierpinski frames drive the FPGA sierpinski
         f.scene = "sierpinski".into();
         assert_eq!(Registers::from_frame(&f, "sierpinski").eye, [0.0, 2.0, 40.0]);
         // the page's menger is a repeated sponge flown through: not the FPGA's one sponge

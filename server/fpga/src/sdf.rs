@@ -4,14 +4,79 @@
 
 use super::arith::Arith;
 use raybeat_core::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
 
 pub type V3<T> = [T; 3];
 
-/// Levels of the Menger sponge and the Sierpinski tetrahedron (`rtl/scenes/scene_defs.vh`).
-pub const MENGER_LEVELS: u32 = 4;
-pub const SIERP_LEVELS: u32 = 6;
+/// The scene table `rtl/scenes/scenes.json`: the one source of the FPGA scenes' names, ids,
+/// levels and WebGPU scenes (the RTL's `scene_defs.vh` is generated from it, `rtl/Makefile`
+/// reads it, `GET /api/fpga/scenes` serves it). Its `fields` object says what each field means.
+pub const SCENES_JSON: &str = include_str!("../../../rtl/scenes/scenes.json");
 
-/// One FPGA scene: a build-time choice of SDF hardware.
+/// One row of [`SCENES_JSON`].
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SceneEntry {
+    /// `make -C rtl SCENE=<name>`, [`FpgaScene::name`].
+    pub name: String,
+    /// The RTL's SCENE parameter.
+    pub id: u32,
+    /// Other names [`FpgaScene::parse`] accepts.
+    #[serde(default)]
+    pub aliases: Vec<String>,
+    /// The WebGPU catalog scene this one corresponds to: the page's FPGA view shows this
+    /// scene while the page draws that one.
+    pub webgpu_scene: Option<String>,
+    /// True when `webgpu_scene` has this geometry where it stands, so its rig's camera
+    /// frames this scene too.
+    pub same_geometry: bool,
+    /// Levels built into the hardware (Menger holes, Sierpinski folds).
+    pub levels: Option<u32>,
+    /// The SDF latency as a Verilog expression (`SCENE_LAT`; [`crate::latency`] models it).
+    pub rtl_latency: String,
+    pub description: String,
+}
+
+/// [`SCENES_JSON`] parsed.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SceneTable {
+    /// The scene the page's FPGA view shows beside a WebGPU scene that no row names.
+    pub default_scene: String,
+    pub scenes: Vec<SceneEntry>,
+}
+
+struct Loaded {
+    table: SceneTable,
+    json: serde_json::Value,
+    /// `table.scenes` index of each [`FpgaScene`] (by `id`), in variant order.
+    row: [usize; FpgaScene::ALL.len()],
+}
+
+fn loaded() -> &'static Loaded {
+    static T: OnceLock<Loaded> = OnceLock::new();
+    T.get_or_init(|| {
+        let table: SceneTable = serde_json::from_str(SCENES_JSON).expect("rtl/scenes/scenes.json is a valid scene table");
+        let json = serde_json::from_str(SCENES_JSON).expect("rtl/scenes/scenes.json is JSON");
+        let row = FpgaScene::ALL.map(|s| {
+            table.scenes.iter().position(|e| e.id == s.id()).unwrap_or_else(|| panic!("rtl/scenes/scenes.json has no scene with id {} ({s:?})", s.id()))
+        });
+        Loaded { table, json, row }
+    })
+}
+
+/// The scene table, parsed.
+pub fn scene_table() -> &'static SceneTable {
+    &loaded().table
+}
+
+/// The scene table exactly as the JSON file declares it (served by `GET /api/fpga/scenes`).
+pub fn scene_table_json() -> &'static serde_json::Value {
+    &loaded().json
+}
+
+/// One FPGA scene: a build-time choice of SDF hardware. The variants are declared in id
+/// order: a variant's discriminant is the `id` of its row in `rtl/scenes/scenes.json`, where
+/// its name, levels and WebGPU scene come from (a test pins the two one to one).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FpgaScene {
     /// Box of half-size p0 at the origin.
@@ -32,47 +97,56 @@ impl FpgaScene {
     pub const ALL: [FpgaScene; 6] =
         [FpgaScene::Box, FpgaScene::Crosses, FpgaScene::BoxMinusSphere, FpgaScene::Shapes, FpgaScene::Menger, FpgaScene::Sierpinski];
 
-    /// The name used by `make -C rtl SCENE=...` and the API.
-    pub fn name(self) -> &'static str {
-        match self {
-            FpgaScene::Box => "box",
-            FpgaScene::Crosses => "crosses",
-            FpgaScene::BoxMinusSphere => "box_minus_sphere",
-            FpgaScene::Shapes => "shapes",
-            FpgaScene::Menger => "menger",
-            FpgaScene::Sierpinski => "sierpinski",
-        }
+    /// The RTL's SCENE parameter (the variant's position, which is its row's `id`).
+    pub const fn id(self) -> u32 {
+        self as u32
     }
 
-    /// Parse a scene name; the WebGPU catalog's names for the same shapes are accepted too.
+    /// This scene's row of the scene table.
+    pub fn entry(self) -> &'static SceneEntry {
+        let t = loaded();
+        &t.table.scenes[t.row[self as usize]]
+    }
+
+    /// The name used by `make -C rtl SCENE=...` and the API (the table's `name`).
+    pub fn name(self) -> &'static str {
+        &self.entry().name
+    }
+
+    /// Parse a scene name: a row's `name`, one of its `aliases` or its `webgpu_scene`
+    /// (case and `-`/`_` ignored).
     pub fn parse(name: &str) -> Result<FpgaScene> {
         let n = name.trim().to_ascii_lowercase().replace('-', "_");
-        let s = match n.as_str() {
-            "box" | "cube" => FpgaScene::Box,
-            "crosses" | "lattice" | "cross_lattice" => FpgaScene::Crosses,
-            "box_minus_sphere" | "cube_minus_sphere" => FpgaScene::BoxMinusSphere,
-            "shapes" => FpgaScene::Shapes,
-            "menger" => FpgaScene::Menger,
-            "sierpinski" => FpgaScene::Sierpinski,
-            _ => {
+        let matches = |e: &SceneEntry| e.name == n || e.aliases.iter().any(|a| *a == n) || e.webgpu_scene.as_deref() == Some(n.as_str());
+        match FpgaScene::ALL.into_iter().find(|s| matches(s.entry())) {
+            Some(s) => Ok(s),
+            None => {
                 let names: Vec<&str> = FpgaScene::ALL.iter().map(|s| s.name()).collect();
-                return Err(Error::bad_input("scene", format!("unknown FPGA scene '{name}' (one of: {})", names.join(", "))));
+                Err(Error::bad_input("scene", format!("unknown FPGA scene '{name}' (one of: {})", names.join(", "))))
             }
-        };
-        Ok(s)
+        }
     }
 
-    /// The WebGPU scene with the same geometry where it stands (its catalog name), if there
-    /// is one: its rig's camera then frames this scene too. Box and shapes have none, and
-    /// neither has the Menger sponge: the page's Menger is an infinite, repeated sponge that
-    /// its camera flies through, the FPGA's one sponge at the origin.
-    pub fn gpu_twin(self) -> Option<&'static str> {
-        match self {
-            FpgaScene::Crosses => Some("lattice"),
-            FpgaScene::BoxMinusSphere => Some("cube_minus_sphere"),
-            FpgaScene::Sierpinski => Some("sierpinski"),
-            FpgaScene::Box | FpgaScene::Shapes | FpgaScene::Menger => None,
-        }
+    /// The WebGPU catalog scene this one corresponds to (the table's `webgpu_scene`): the
+    /// page's FPGA view shows this scene while the page draws that one.
+    pub fn webgpu_scene(self) -> Option<&'static str> {
+        self.entry().webgpu_scene.as_deref()
+    }
+
+    /// The [`FpgaScene::webgpu_scene`] whose rig's camera frames this scene too: that scene
+    /// where it has the same geometry where it stands (the table's `same_geometry`). Box and
+    /// shapes have no WebGPU scene; the Menger sponge has one but not its geometry: the
+    /// page's Menger is an infinite, repeated sponge that its camera flies through, the
+    /// FPGA's one sponge at the origin.
+    pub fn webgpu_rig_scene(self) -> Option<&'static str> {
+        let e = self.entry();
+        e.webgpu_scene.as_deref().filter(|_| e.same_geometry)
+    }
+
+    /// Levels built into this scene's hardware (the table's `levels`): Menger holes,
+    /// Sierpinski fold-and-scale steps; `None` for scenes without levels.
+    pub fn levels(self) -> Option<u32> {
+        self.entry().levels
     }
 
     /// Default scene parameters p0..p3 and repetition power (the source's numbers).
@@ -93,8 +167,8 @@ impl FpgaScene {
             FpgaScene::Crosses => sd_cross(a, repeat(a, p, rep), par[0]),
             FpgaScene::BoxMinusSphere => op_difference(a, sd_box(a, p, [par[0]; 3]), sd_sphere(a, p, par[1])),
             FpgaScene::Shapes => op_union(a, op_intersection(a, sd_box(a, p, [par[0]; 3]), sd_sphere(a, p, par[1])), sd_plane(a, p, par[2])),
-            FpgaScene::Menger => sd_menger(a, p, MENGER_LEVELS),
-            FpgaScene::Sierpinski => sd_sierpinski(a, p, SIERP_LEVELS),
+            FpgaScene::Menger => sd_menger(a, p, self.levels().expect("scenes.json gives menger its levels")),
+            FpgaScene::Sierpinski => sd_sierpinski(a, p, self.levels().expect("scenes.json gives sierpinski its levels")),
         }
     }
 }
@@ -252,5 +326,70 @@ mod tests {
     fn unknown_scene_is_bad_input() {
         assert!(FpgaScene::parse("teapot").unwrap_err().is_bad_input());
         assert_eq!(FpgaScene::parse("Cube-Minus-Sphere").unwrap(), FpgaScene::BoxMinusSphere);
+    }
+
+    /// `BoxMinusSphere` -> `box_minus_sphere`: the variant's own name, independent of the table.
+    fn snake(s: FpgaScene) -> String {
+        let mut out = String::new();
+        for (i, c) in format!("{s:?}").chars().enumerate() {
+            if c.is_ascii_uppercase() && i > 0 {
+                out.push('_');
+            }
+            out.push(c.to_ascii_lowercase());
+        }
+        out
+    }
+
+    #[test]
+    fn fpga_scene_variants_and_scenes_json_agree_one_to_one() {
+        let t = scene_table();
+        assert_eq!(t.scenes.len(), FpgaScene::ALL.len(), "one row per FpgaScene variant");
+        let mut ids: Vec<u32> = t.scenes.iter().map(|e| e.id).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        assert_eq!(ids.len(), t.scenes.len(), "ids are unique");
+        for (i, s) in FpgaScene::ALL.into_iter().enumerate() {
+            let e = s.entry();
+            // ids: ALL is in variant order and a variant's id is its discriminant
+            assert_eq!(s.id() as usize, i, "{s:?}: ALL lists the variants in declaration order");
+            assert_eq!(e.id, s.id(), "{s:?}");
+            // names: the row's name is the variant's name, and it parses back
+            assert_eq!(e.name, snake(s), "{s:?}: scenes.json names it '{}'", e.name);
+            assert_eq!(FpgaScene::parse(&e.name).unwrap(), s);
+            for a in e.aliases.iter().chain(&e.webgpu_scene) {
+                assert_eq!(FpgaScene::parse(a).unwrap(), s, "{s:?}: '{a}' names another scene first");
+            }
+            // levels: exactly the scenes whose SDF code above takes a level count
+            let has_levels = matches!(s, FpgaScene::Menger | FpgaScene::Sierpinski);
+            assert_eq!(e.levels.is_some(), has_levels, "{s:?}: levels {:?}", e.levels);
+            assert!(e.levels.is_none_or(|l| (1..=12).contains(&l)), "{s:?}: levels {:?}", e.levels);
+            // webgpu scene: a scene of the WebGPU catalog; same geometry needs one
+            if let Some(w) = &e.webgpu_scene {
+                assert!(raybeat_core::scene::catalog().get(w).is_some(), "{s:?}: webgpu_scene '{w}' is not in shaders/scenes/catalog.json");
+            }
+            assert!(!e.same_geometry || e.webgpu_scene.is_some(), "{s:?}: same_geometry without a webgpu_scene");
+            assert_eq!(s.webgpu_rig_scene(), e.webgpu_scene.as_deref().filter(|_| e.same_geometry));
+        }
+        // no two scenes claim one WebGPU scene (the page shows one FPGA scene beside it)
+        let mut w: Vec<&str> = t.scenes.iter().filter_map(|e| e.webgpu_scene.as_deref()).collect();
+        let n = w.len();
+        w.sort_unstable();
+        w.dedup();
+        assert_eq!(w.len(), n, "a WebGPU scene is claimed twice");
+        FpgaScene::parse(&t.default_scene).unwrap();
+    }
+
+    #[test]
+    fn the_committed_scene_defs_vh_holds_the_ids_and_levels_of_scenes_json() {
+        // rtl/scenes/gen_scene_defs.py --check (make lint/test) compares the whole file; this
+        // catches a table edited without regenerating when only cargo test runs.
+        let vh = include_str!("../../../rtl/scenes/scene_defs.vh");
+        let defines: Vec<(&str, &str)> = vh.lines().filter_map(|l| l.strip_prefix("`define ")).filter_map(|l| l.split_once(' ')).collect();
+        let get = |k: &str| defines.iter().find(|(n, _)| *n == k).map(|(_, v)| v.trim());
+        for s in FpgaScene::ALL {
+            let up = s.name().to_ascii_uppercase();
+            assert_eq!(get(&format!("SCENE_{up}")), Some(s.id().to_string().as_str()), "{s:?} id");
+            assert_eq!(get(&format!("SCENE_{up}_LEVELS")).map(|v| v.parse::<u32>().unwrap()), s.levels(), "{s:?} levels");
+        }
     }
 }

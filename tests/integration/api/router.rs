@@ -210,6 +210,21 @@ async fn scenes_lists_the_catalog() {
 }
 
 #[tokio::test]
+async fn fpga_scenes_serves_the_scene_table_of_rtl_scenes_json() {
+    let t = common::state_with(1 << 20, false);
+    let (status, headers, body) = call(&t.state, get("/api/fpga/scenes")).await;
+    assert_eq!(status, StatusCode::OK);
+    assert!(headers["content-type"].to_str().unwrap().starts_with("application/json"));
+    // the file as it is on disk now (not the copy compiled into the server)
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../rtl/scenes/scenes.json");
+    let file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(json(&body), file, "GET /api/fpga/scenes differs from {}", path.display());
+    let names: Vec<&str> = file["scenes"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
+    let model: Vec<&str> = raybeat_fpga::sdf::FpgaScene::ALL.iter().map(|s| s.name()).collect();
+    assert_eq!(names, model);
+}
+
+#[tokio::test]
 async fn unknown_api_paths_get_a_json_404_while_page_paths_still_get_the_page() {
     let dir = tempfile::tempdir().unwrap();
     let web = dir.path().join("web");

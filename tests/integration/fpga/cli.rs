@@ -28,7 +28,7 @@ fn lit(rgba: &[u8]) -> usize {
 #[test]
 fn the_demo_song_drives_every_scene_and_each_shows_its_geometry() {
     let dir = tempfile::tempdir().unwrap();
-    for scene in ["box", "crosses", "box_minus_sphere", "shapes", "menger", "sierpinski"] {
+    for scene in raybeat_fpga::sdf::FpgaScene::ALL.map(|s| s.name()) {
         let px = demo_frame(dir.path(), scene, "20");
         // the scene is in view: a visible share of the pixels hit something
         assert!(lit(&px) > 96 * 72 / 50, "{scene}: only {} lit pixels", lit(&px));

@@ -1,5 +1,6 @@
 mod cli;
 mod model;
+mod reference;
 mod unavailable;
 mod vectors;
 mod ws;

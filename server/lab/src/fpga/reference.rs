@@ -20,9 +20,12 @@ fn scene_source(s: FpgaScene) -> &'static str {
     }
 }
 
-/// The composed WGSL of one scene: common, the scene, the marcher (only that scene's code).
+/// The composed WGSL of one scene: common, the scene's constants from
+/// `rtl/scenes/scenes.json` (`SCENE_LEVELS` where it has levels), the scene, the marcher
+/// (only that scene's code).
 pub fn wgsl(scene: FpgaScene) -> String {
-    format!("{COMMON}\n{}\n{MARCH}", scene_source(scene))
+    let consts = scene.levels().map(|l| format!("const SCENE_LEVELS: i32 = {l};\n")).unwrap_or_default();
+    format!("{COMMON}\n{consts}{}\n{MARCH}", scene_source(scene))
 }
 
 /// One reference pixel.
