@@ -1,6 +1,6 @@
 // REST calls (see /api/openapi.json).
 
-import type { Catalog, ParamsView, SongInfo } from './types';
+import type { Catalog, ParamsPatch, ParamsView, SongInfo } from './types';
 
 async function check(res: Response): Promise<Response> {
   if (res.ok) return res;
@@ -18,7 +18,7 @@ export const api = {
   songs: async (): Promise<SongInfo[]> => (await check(await fetch('/api/songs'))).json(),
   scenes: async (): Promise<Catalog> => (await check(await fetch('/api/scenes'))).json(),
   params: async (): Promise<ParamsView> => (await check(await fetch('/api/params'))).json(),
-  patchParams: async (patch: object): Promise<ParamsView> =>
+  patchParams: async (patch: Partial<ParamsPatch>): Promise<ParamsView> =>
     (await check(await fetch('/api/params', { method: 'PATCH', headers: { 'content-type': 'application/json' }, body: JSON.stringify(patch) }))).json(),
   upload: async (file: File): Promise<SongInfo> => {
     const form = new FormData();

@@ -2,7 +2,7 @@
 // and reports the audio clock (`position`) so the server's frames follow playback.
 
 import { FrameBuffer } from './framebuffer';
-import type { ParamFrame, ParamsView, ServerMsg } from './types';
+import { PROTOCOL_VERSION, type ClientMsg, type ParamFrame, type ParamsView, type ServerMsg } from './types';
 
 /** A frame as drawn: the ParamFrame and the uniform block the server packed for it. */
 export interface Drawable {
@@ -39,7 +39,7 @@ export class FrameSocket {
     ws.binaryType = 'arraybuffer';
     ws.onopen = () => {
       this.ev.onStatus(true);
-      ws.send(JSON.stringify({ type: 'hello', v: 1, client: 'page' }));
+      ws.send(JSON.stringify({ type: 'hello', v: PROTOCOL_VERSION, client: 'page' } satisfies ClientMsg));
       for (const m of this.pending) ws.send(m);
       this.pending = [];
     };
@@ -71,7 +71,7 @@ export class FrameSocket {
     this.ws = ws;
   }
 
-  send(msg: object): void {
+  send(msg: ClientMsg): void {
     const text = JSON.stringify(msg);
     if (this.ws && this.ws.readyState === WebSocket.OPEN) this.ws.send(text);
     else this.pending.push(text);

@@ -3,23 +3,84 @@
 // cone prepass -> march (HDR rgba16float) -> bloom down/up chain -> tone map (rgba8) ->
 // copy to the canvas. The uniform block arrives packed by the server with every frame
 // (`frame message .globals`, packed by render::uniforms::Globals); the page only fills in
-// what depends on its canvas size. Pipelines are built per scene on first use and cached.
+// what depends on its canvas size, at the offsets generated from the Rust layout
+// (./generated/globals.ts). Pipelines are built per scene on first use and cached.
+// No binding slot, workgroup size or pass order is written here: the frame runs the
+// manifest's passes in order, and `bindGroup` binds each from its declared bindings.
 
-import manifest from '../../shaders/manifest.json';
+import manifestJson from '../../shaders/manifest.json';
 import type { Catalog, ParamFrame } from './types';
 import type { Gpu } from './gpu';
+import { G, G_FLOATS, GLOBALS_FLOATS, GLOBALS_SIZE, type GlobalsField } from './generated/globals';
 
 const sources = import.meta.glob('../../shaders/**/*.wgsl', { query: '?raw', import: 'default', eager: true }) as Record<string, string>;
 
-interface Binding { binding: number; name: string; kind: string; resource: string; format?: string }
-interface Pass { name: string; per_scene: boolean; files: string[]; entry: string; workgroup: number[]; bindings: Binding[] }
+/** A level of a texture chain: absolute, relative to the repeat index i, or the last one. */
+type Level = number | 'i' | 'i-1' | 'i+1' | 'last';
+/** What a binding binds (shaders/manifest.json "note"). */
+export interface ResourceRef { name: string; level?: Level; else?: ResourceRef }
+interface Binding { binding: number; name: string; kind: string; resource: ResourceRef; format?: string }
+interface Pass {
+  name: string;
+  per_scene: boolean;
+  files: string[];
+  entry: string;
+  workgroup: [number, number, number];
+  when?: { globals: string; component: number };
+  repeat?: { over: string; from: number; order: 'ascending' | 'descending' };
+  dispatch: { size_of: ResourceRef } | { given: string };
+  bindings: Binding[];
+}
+interface ResourceDef { type: string; size?: unknown; grid?: string; levels?: { of: string; minus: number } }
+interface Manifest { scene_slot: string; bloom_levels: number; resources: Record<string, ResourceDef>; passes: Pass[]; tools: Pass[] }
 
-const passes = manifest.passes as Pass[];
-const pass = (name: string) => {
-  const p = passes.find((x) => x.name === name);
-  if (!p) throw new Error(`shaders/manifest.json has no pass '${name}'`);
-  return p;
-};
+const manifest = manifestJson as unknown as Manifest;
+if (manifest.resources.globals.size !== GLOBALS_SIZE) throw new Error('shaders/manifest.json globals size differs from the generated Globals layout');
+
+/** Levels of the texture chain `name` (1 for any other resource), as declared. */
+export function chainLevels(name: string): number {
+  const r = manifest.resources[name];
+  if (!r) throw new Error(`shaders/manifest.json has no resource '${name}'`);
+  if (!r.levels) return 1;
+  if (r.levels.of !== 'bloom_levels') throw new Error(`resource ${name}: levels of '${r.levels.of}'`);
+  return manifest.bloom_levels - r.levels.minus;
+}
+
+/** The repeat indices of a pass in dispatch order ([undefined] for a pass that runs once). */
+export function iterations(p: Pass): (number | undefined)[] {
+  if (!p.repeat) return [undefined];
+  const out: number[] = [];
+  for (let i = p.repeat.from; i < chainLevels(p.repeat.over); i++) out.push(i);
+  return p.repeat.order === 'descending' ? out.reverse() : out;
+}
+
+/** The level index `level` names in a chain of `count` levels at repeat index i, or undefined past its ends. */
+export function resolveLevel(level: Level, i: number | undefined, count: number): number | undefined {
+  let at: number | undefined;
+  if (typeof level === 'number') at = level;
+  else if (level === 'last') at = count - 1;
+  else if (i === undefined) at = undefined;
+  else at = level === 'i' ? i : level === 'i-1' ? i - 1 : i + 1;
+  return at !== undefined && at >= 0 && at < count ? at : undefined;
+}
+
+/** What `r` names at repeat index i: the resource and, for a texture chain, the level (a
+ *  level past the chain's end takes `r.else`). The Rust renderer binds by the same rule
+ *  (server/render/src/shaders.rs `Manifest::resolve`). */
+export function resolveRef(r: ResourceRef, i: number | undefined): { name: string; level?: number } {
+  const def = manifest.resources[r.name];
+  if (!def) throw new Error(`shaders/manifest.json has no resource '${r.name}'`);
+  const chain = def.type === 'texture_chain';
+  if (chain !== (r.level !== undefined)) throw new Error(`resource ${r.name}: ${chain ? 'a texture chain needs a level' : 'has no levels'}`);
+  if (!chain) return { name: r.name };
+  const k = resolveLevel(r.level!, i, chainLevels(r.name));
+  if (k !== undefined) return { name: r.name, level: k };
+  if (r.else) return resolveRef(r.else, i);
+  throw new Error(`${r.name}: level ${r.level} at i = ${i} is past the chain's end`);
+}
+
+/** The manifest's frame passes (in frame order), then its tools. */
+export const manifestPasses = (): readonly Pass[] => [...manifest.passes, ...manifest.tools];
 
 function source(file: string): string {
   const text = sources[`../../shaders/${file}`];
@@ -71,16 +132,28 @@ export interface Renderer {
   lastGpuMs: number;
 }
 
-const FLOATS = manifest.resources.globals.size / 4;
 const ceilDiv = (a: number, b: number) => Math.floor((a + b - 1) / b);
+/** Component `c` of the Globals field `name` in a packed block. */
+const component = (packed: Float32Array, name: string, c: number): number => {
+  const f = name as GlobalsField;
+  if (!(f in G) || c >= G_FLOATS[f]) throw new Error(`Globals has no ${name}[${c}] (shaders/manifest.json)`);
+  return packed[G[f] + c];
+};
+type Bound = { buffer: GPUBuffer } | { textures: GPUTexture[] };
+type Resolved = { buffer: GPUBuffer } | { texture: GPUTexture };
+const isBufferKind = (kind: string) => kind === 'uniform' || kind === 'storage_read' || kind === 'storage_read_write';
+
+/** Workgroups to dispatch for `invocations` (x, y): ceil-divided by the pass's declared size. */
+export function workgroups(p: Pass, invocations: [number, number]): [number, number, number] {
+  return [ceilDiv(invocations[0], Math.max(1, p.workgroup[0])), ceilDiv(invocations[1], Math.max(1, p.workgroup[1])), 1];
+}
 
 export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalog: Catalog): Promise<Renderer> {
   const { device } = gpu;
   const cache = new Map<string, Built>();
-  const globals = device.createBuffer({ size: manifest.resources.globals.size, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-  const stats = device.createBuffer({ size: manifest.resources.stats.size, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
-  const packed = new Float32Array(FLOATS);
-  const levels = manifest.bloom_levels;
+  const globals = device.createBuffer({ size: GLOBALS_SIZE, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+  const stats = device.createBuffer({ size: manifest.resources.stats.size as number, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
+  const packed = new Float32Array(GLOBALS_FLOATS);
 
   const build = (p: Pass, scene?: string): Built => {
     const key = p.per_scene ? `${p.name}:${scene}` : p.name;
@@ -107,12 +180,12 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     const down: GPUTexture[] = [];
     let w = ceilDiv(width, 2);
     let h = ceilDiv(height, 2);
-    for (let i = 0; i < levels; i++) {
+    for (let i = 0; i < chainLevels('bloom_down'); i++) {
       down.push(tex(w, h, 'rgba16float'));
       w = Math.max(1, ceilDiv(w, 2));
       h = Math.max(1, ceilDiv(h, 2));
     }
-    const up = down.slice(0, levels - 1).map((d) => tex(d.width, d.height, 'rgba16float'));
+    const up = down.slice(0, chainLevels('bloom_up')).map((d) => tex(d.width, d.height, 'rgba16float'));
     targets = {
       width,
       height,
@@ -126,46 +199,74 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     return targets;
   };
 
-  const resource = (t: Targets, name: string, i: number): GPUBindingResource => {
-    if (name === 'globals') return { buffer: globals };
-    if (name === 'stats') return { buffer: stats };
-    if (name === 'cone') return { buffer: t.cone };
-    if (name === 'hdr') return t.hdr.createView();
-    if (name === 'ldr') return t.ldr.createView();
-    if (name === 'bloom_down[0]') return t.down[0].createView();
-    if (name === 'bloom_down[i]') return t.down[i].createView();
-    if (name === 'bloom_down[i-1]') return t.down[i - 1].createView();
-    if (name === 'bloom_up[0]') return (levels > 1 ? t.up[0] : t.down[0]).createView();
-    if (name === 'bloom_up[i]') return t.up[i].createView();
-    if (name === 'bloom_up[i+1] or bloom_down[last]') return (i === levels - 2 ? t.down[levels - 1] : t.up[i + 1]).createView();
-    throw new Error(`unknown resource ${name} in shaders/manifest.json`);
+  /** The resources by manifest name. */
+  const table = (t: Targets): Record<string, Bound> => ({
+    globals: { buffer: globals },
+    stats: { buffer: stats },
+    cone: { buffer: t.cone },
+    hdr: { textures: [t.hdr] },
+    bloom_down: { textures: t.down },
+    bloom_up: { textures: t.up },
+    ldr: { textures: [t.ldr] },
+  });
+
+  /** The resource `r` names at repeat index i (`resolveRef`), from the table. */
+  const resolve = (res: Record<string, Bound>, r: ResourceRef, i: number | undefined): Resolved => {
+    const { name, level } = resolveRef(r, i);
+    const b = res[name];
+    if (b && 'buffer' in b && level === undefined) return b;
+    if (b && 'textures' in b) {
+      const tex = b.textures[level ?? 0];
+      if (tex && (level !== undefined || b.textures.length === 1)) return { texture: tex };
+    }
+    throw new Error(`no resource '${name}' (level ${level}) to bind`);
+  };
+
+  /** The one place a bind group is made: each declared binding gets the resource it names. */
+  const bindGroup = (p: Pass, layout: GPUBindGroupLayout, res: Record<string, Bound>, i: number | undefined): GPUBindGroup =>
+    device.createBindGroup({
+      label: p.name,
+      layout,
+      entries: p.bindings.map((b) => {
+        const r = resolve(res, b.resource, i);
+        if (isBufferKind(b.kind) !== ('buffer' in r)) throw new Error(`${p.name}: binding ${b.binding} (${b.kind}) names ${b.resource.name} of the wrong type`);
+        return { binding: b.binding, resource: 'buffer' in r ? { buffer: r.buffer } : r.texture.createView() };
+      }),
+    });
+
+  /** Invocations of one dispatch of `p` (x, y): the declared resource's 2D size. */
+  const invocations = (p: Pass, res: Record<string, Bound>, i: number | undefined, t: Targets): [number, number] => {
+    if (!('size_of' in p.dispatch)) throw new Error(`frame pass ${p.name} has a caller-given dispatch`);
+    const r = resolve(res, p.dispatch.size_of, i);
+    if ('texture' in r) return [r.texture.width, r.texture.height];
+    if (manifest.resources[p.dispatch.size_of.name]?.grid !== 'tiles') throw new Error(`buffer ${p.dispatch.size_of.name} has no 2D size`);
+    const tile = Math.max(1, packed[G.cone]); // Globals.cone.x, the tile size
+    return [ceilDiv(t.width, tile), ceilDiv(t.height, tile)];
   };
 
   const encodePasses = (frame: ParamFrame, g: number[], t: Targets): GPUCommandEncoder => {
-    packed.set(g.slice(0, FLOATS));
+    packed.set(g.slice(0, GLOBALS_FLOATS));
     // Only the canvas size is the page's own: resolution and the pixel angle (docs/render.md).
-    packed[0] = t.width;
-    packed[1] = t.height;
-    packed[2] = 1 / t.width;
-    packed[3] = 1 / t.height;
-    packed[19] = (2 * packed[11]) / t.height; // cam_up.w = 2 tan(fov/2) / height; cam_eye.w = tan(fov/2)
+    packed[G.resolution + 0] = t.width;
+    packed[G.resolution + 1] = t.height;
+    packed[G.resolution + 2] = 1 / t.width;
+    packed[G.resolution + 3] = 1 / t.height;
+    // cam_up.w = 2 tan(fov/2) / height; cam_eye.w = tan(fov/2)
+    packed[G.cam_up + 3] = (2 * packed[G.cam_eye + 3]) / t.height;
     device.queue.writeBuffer(globals, 0, packed);
-    device.queue.writeBuffer(stats, 0, new Uint32Array(manifest.resources.stats.size / 4));
+    device.queue.writeBuffer(stats, 0, new Uint32Array((manifest.resources.stats.size as number) / 4));
     const enc = device.createCommandEncoder();
     const cp = enc.beginComputePass();
-    const run = (p: Pass, inv: [number, number], i = 0, scene?: string) => {
-      const b = build(p, scene);
+    const res = table(t);
+    for (const p of manifest.passes) {
+      if (p.when && component(packed, p.when.globals, p.when.component) !== 1) continue;
+      const b = build(p, frame.scene);
       cp.setPipeline(b.pipeline);
-      cp.setBindGroup(0, device.createBindGroup({ layout: b.layout, entries: p.bindings.map((x) => ({ binding: x.binding, resource: resource(t, x.resource, i) })) }));
-      cp.dispatchWorkgroups(ceilDiv(inv[0], p.workgroup[0]), ceilDiv(inv[1], p.workgroup[1]));
-    };
-    const tile = Math.max(1, packed[36]);
-    if (packed[37] === 1) run(pass('cone'), [ceilDiv(t.width, tile), ceilDiv(t.height, tile)], 0, frame.scene);
-    run(pass('march'), [t.width, t.height], 0, frame.scene);
-    run(pass('bloom_prefilter'), [t.down[0].width, t.down[0].height]);
-    for (let i = 1; i < levels; i++) run(pass('bloom_down'), [t.down[i].width, t.down[i].height], i);
-    for (let i = levels - 2; i >= 0; i--) run(pass('bloom_up'), [t.up[i].width, t.up[i].height], i);
-    run(pass('tonemap'), [t.width, t.height]);
+      for (const i of iterations(p)) {
+        cp.setBindGroup(0, bindGroup(p, b.layout, res, i));
+        cp.dispatchWorkgroups(...workgroups(p, invocations(p, res, i, t)));
+      }
+    }
     cp.end();
     return enc;
   };

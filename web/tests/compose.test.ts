@@ -22,3 +22,23 @@ describe('shader composition', () => {
     }
   });
 });
+
+describe('manifest bindings', () => {
+  it('resolve to the bind plan the Rust renderer resolves (tests/vectors/bind_plan.txt)', async () => {
+    const { iterations, manifestPasses, resolveRef } = await import('../src/renderer');
+    const name = (r: Parameters<typeof resolveRef>[0], i: number | undefined) => {
+      const x = resolveRef(r, i);
+      return x.level === undefined ? x.name : `${x.name}[${x.level}]`;
+    };
+    let plan = '';
+    for (const p of manifestPasses()) {
+      for (const i of iterations(p)) {
+        plan += p.name + (i === undefined ? '' : ` i=${i}`) + (p.when ? ` when ${p.when.globals}[${p.when.component}]` : '') + ':';
+        for (const b of p.bindings) plan += ` @${b.binding} ${b.name}=${name(b.resource, i)}`;
+        const dispatch = 'size_of' in p.dispatch ? `size_of ${name(p.dispatch.size_of, i)}` : `given ${p.dispatch.given}`;
+        plan += `; dispatch ${dispatch}; workgroup ${p.workgroup.join('x')}\n`;
+      }
+    }
+    expect(plan).toBe(readFileSync(resolve(__dirname, '../../tests/vectors/bind_plan.txt'), 'utf8'));
+  });
+});

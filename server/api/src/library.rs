@@ -14,6 +14,7 @@ use tokio::sync::broadcast;
 /// Extensions picked up from `--music DIR`.
 pub const AUDIO_EXTENSIONS: &[&str] = &["wav", "flac", "mp3", "ogg", "oga"];
 
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SongKind {
@@ -55,12 +56,14 @@ pub struct Song {
 }
 
 /// The JSON a client sees for a song.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct SongInfo {
     pub id: String,
     pub title: String,
     pub kind: SongKind,
     /// "analyzing", "ready" or "failed".
+    #[cfg_attr(test, ts(type = "\"analyzing\" | \"ready\" | \"failed\""))]
     pub status: &'static str,
     /// 0..1 while analysing.
     pub progress: f32,
@@ -72,6 +75,7 @@ pub struct SongInfo {
     pub beats: Option<usize>,
     pub onsets: Option<usize>,
     #[schema(value_type = Option<Object>)]
+    #[cfg_attr(test, ts(type = "unknown"))]
     pub mood: Option<serde_json::Value>,
     pub error: Option<String>,
     pub audio_url: String,

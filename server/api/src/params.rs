@@ -32,12 +32,14 @@ pub struct ParamsStore {
 }
 
 /// What `GET /api/params` returns and `params_changed` carries: the active scene's view.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct ParamsView {
     pub revision: u64,
     pub scene: String,
     pub overrides: BTreeMap<String, f32>,
     #[schema(value_type = Object)]
+    #[cfg_attr(test, ts(type = "{ [key in string]: Mapping }"))]
     pub mappings: BTreeMap<String, Mapping>,
 }
 
@@ -55,6 +57,7 @@ pub struct ParamsPut {
 
 /// `PATCH /api/params` and the WebSocket `set_params`: every field optional. An override
 /// set to `null` is removed; `reset_mappings` names parameters that go back to their default driver.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize, utoipa::ToSchema)]
 pub struct ParamsPatch {
     #[serde(default)]
@@ -63,6 +66,7 @@ pub struct ParamsPatch {
     pub overrides: BTreeMap<String, Option<f32>>,
     #[serde(default)]
     #[schema(value_type = Vec<Object>)]
+    #[cfg_attr(test, ts(type = "Array<Mapping>"))]
     pub mappings: Vec<Mapping>,
     #[serde(default)]
     pub reset_mappings: Vec<String>,

@@ -9,11 +9,17 @@ use std::collections::BTreeMap;
 pub const PROTOCOL_VERSION: u32 = 1;
 
 /// Client to server.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ClientMsg {
     /// First message; `v` is the protocol version the client speaks.
-    Hello { v: u32, #[serde(default)] client: Option<String> },
+    Hello {
+        v: u32,
+        #[serde(default)]
+        #[cfg_attr(test, ts(optional))]
+        client: Option<String>,
+    },
     /// Start (or switch to) a song at `position` seconds, playing.
     Play { song: String, #[serde(default)] position: f64 },
     /// The audio element's playback position, sent regularly (the server's clock).
@@ -29,6 +35,7 @@ pub enum ClientMsg {
 }
 
 /// Server to client.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum ServerMsg<'a> {
@@ -38,7 +45,14 @@ pub enum ServerMsg<'a> {
     /// `globals` is the WGSL uniform block packed for this frame by `render::uniforms`
     /// (for a 1x1 target: the page fills in its own resolution and pixel angle), so the page
     /// and the headless renderer feed the shaders identical numbers.
-    Frame { song: &'a str, playing: bool, sent_at_ms: f64, globals: &'a [f32], frame: &'a ParamFrame },
+    Frame {
+        song: &'a str,
+        playing: bool,
+        sent_at_ms: f64,
+        globals: &'a [f32],
+        #[cfg_attr(test, ts(type = "ParamFrame"))]
+        frame: &'a ParamFrame,
+    },
     ParamsChanged { params: &'a super::params::ParamsView },
     AnalysisProgress { song: &'a str, progress: f32, status: &'a str },
     Error { code: &'a str, message: &'a str },
@@ -47,9 +61,51 @@ pub enum ServerMsg<'a> {
 /// Overrides in `set_params` use the same map type as REST.
 pub type Overrides = BTreeMap<String, f32>;
 
+/// Where the protocol types are committed for the page, and the command that rewrites them.
+pub const PROTOCOL_TS_PATH: &str = "web/src/generated/protocol.ts";
+pub const PROTOCOL_TS_REGENERATE: &str = "cargo test -p raybeat-api protocol_typescript";
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The page's WebSocket messages and the REST bodies they share (ts-rs); ParamFrame and
+    /// Mapping come from the core crate's generated file.
+    fn protocol_typescript() -> String {
+        use super::super::library::{SongInfo, SongKind};
+        use super::super::params::{ParamsPatch, ParamsView};
+        use ts_rs::{Config, TS};
+        fn decl<T: TS>(cfg: &Config) -> String {
+            format!("{}export {}\n\n", T::docs().unwrap_or_default(), T::decl(cfg))
+        }
+        let cfg = Config::new().with_large_int("number");
+        let mut s = format!(
+            "// Generated from server/api/src/{{protocol,params,library}}.rs (ts-rs) by `BLESS=1 {PROTOCOL_TS_REGENERATE}`; do not edit.\n\n\
+             import type {{ Mapping, ParamFrame }} from './frame';\n\n\
+             /** Version of the WebSocket protocol (`hello.v`). */\nexport const PROTOCOL_VERSION = {PROTOCOL_VERSION};\n\n"
+        );
+        for d in [
+            decl::<ClientMsg>(&cfg),
+            decl::<ServerMsg<'static>>(&cfg),
+            decl::<ParamsView>(&cfg),
+            decl::<ParamsPatch>(&cfg),
+            decl::<SongKind>(&cfg),
+            decl::<SongInfo>(&cfg),
+        ] {
+            s.push_str(&d);
+        }
+        // ts-rs leaves a space after each `{ `; no line ends in one here.
+        let mut out: String = s.trim_end().lines().map(|l| format!("{}\n", l.trim_end())).collect();
+        out.shrink_to_fit();
+        out
+    }
+
+    /// web/src/generated/protocol.ts is what these definitions generate: the page's
+    /// messages are never a hand-written mirror.
+    #[test]
+    fn protocol_typescript_matches_the_committed_file() {
+        raybeat_core::generated::check_or_bless(PROTOCOL_TS_PATH, &protocol_typescript(), PROTOCOL_TS_REGENERATE);
+    }
 
     #[test]
     fn client_messages_parse_from_documented_json() {

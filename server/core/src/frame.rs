@@ -18,6 +18,7 @@ pub const NUM_BANDS: usize = 64;
 pub const WAVEFORM_POINTS: usize = 128;
 
 /// The four band groups used by level and transient envelopes.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Groups {
     /// 20-150 Hz
@@ -40,6 +41,7 @@ impl Groups {
 }
 
 /// Tempo and the tracked beat clock.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Beat {
     /// Current tempo estimate in beats per minute (60-200), or the locked tempo.
@@ -61,6 +63,7 @@ pub struct Beat {
 }
 
 /// Mood as heard in the audio (see `mood/`).
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Mood {
     /// "happy", "sad" or "angry" ("unknown" until enough audio was heard).
@@ -79,6 +82,7 @@ pub struct Mood {
 /// and extended for the WebGPU renderer. Filled by `mood/`, read by the page, the headless
 /// renderer and the FPGA driver. Values are already blended between the previous and the
 /// target configuration (`Mood::config_id`, `Mood::blend`).
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Visual {
     /// Depth-band shifts per channel R, G, B and fog (powers of two on the FPGA).
@@ -111,6 +115,7 @@ impl Default for Visual {
 }
 
 /// Camera resolved by the rig for this frame (world units, radians).
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Camera {
     pub eye: [f32; 3],
@@ -127,6 +132,7 @@ impl Default for Camera {
 }
 
 /// One analysis frame.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct ParamFrame {
     /// Layout version, always [`FRAME_VERSION`] when produced by this build.
@@ -207,9 +213,51 @@ impl ParamFrame {
     }
 }
 
+/// Where the frame types are committed for the page, and the command that rewrites them.
+pub const FRAME_TS_PATH: &str = "web/src/generated/frame.ts";
+pub const FRAME_TS_REGENERATE: &str = "cargo test -p raybeat-core frame_typescript";
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The page's frame types: ts-rs declarations of the serialised structs (u64/i64 are
+    /// JSON numbers here, as serde_json writes them) and the layout constants.
+    fn frame_typescript() -> String {
+        use ts_rs::{Config, TS};
+        fn decl<T: TS>(cfg: &Config) -> String {
+            format!("{}export {}\n\n", T::docs().unwrap_or_default(), T::decl(cfg))
+        }
+        let cfg = Config::new().with_large_int("number");
+        let mut s = format!(
+            "// Generated from server/core/src/frame.rs and rig/mod.rs (ts-rs) by `BLESS=1 {FRAME_TS_REGENERATE}`; do not edit.\n\n\
+             /** Version of the serialised frame layout. */\nexport const FRAME_VERSION = {FRAME_VERSION};\n\
+             /** Spectrum bands in every frame. */\nexport const NUM_BANDS = {NUM_BANDS};\n\
+             /** Points of the downsampled waveform. */\nexport const WAVEFORM_POINTS = {WAVEFORM_POINTS};\n\n"
+        );
+        for d in [
+            decl::<Groups>(&cfg),
+            decl::<Beat>(&cfg),
+            decl::<Mood>(&cfg),
+            decl::<Visual>(&cfg),
+            decl::<Camera>(&cfg),
+            decl::<ParamFrame>(&cfg),
+            decl::<crate::rig::Mapping>(&cfg),
+        ] {
+            s.push_str(&d);
+        }
+        // ts-rs leaves a space after each `{ `; no line ends in one here.
+        let mut out: String = s.trim_end().lines().map(|l| format!("{}\n", l.trim_end())).collect();
+        out.shrink_to_fit();
+        out
+    }
+
+    /// web/src/generated/frame.ts is what these definitions generate: the page's ParamFrame
+    /// is never a hand-written mirror.
+    #[test]
+    fn frame_typescript_matches_the_committed_file() {
+        crate::generated::check_or_bless(FRAME_TS_PATH, &frame_typescript(), FRAME_TS_REGENERATE);
+    }
 
     #[test]
     fn silent_frame_round_trips_through_json() {

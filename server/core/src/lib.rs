@@ -6,11 +6,13 @@
 //! * [`mood`]     features, key/mode, energy/valence, the 2-10-3 MLP, the six configurations
 //! * [`scene`]    the scene catalog (parameters, ranges, default drivers)
 //! * [`rig`]      how frame signals drive scene parameters and the camera
+//! * [`generated`] the check behind the committed files generated for the page
 //! * [`pipeline`] Analyzer + mood tracker: [`analyze_song`] (offline) and [`LivePipeline`]
 
 pub mod audio;
 pub mod error;
 pub mod frame;
+pub mod generated;
 pub mod mood;
 pub mod pipeline;
 pub mod rig;

@@ -1,9 +1,12 @@
 //! The headless renderer: builds every pass from `shaders/manifest.json` (composition,
-//! bind-group layouts) on a device it is handed, caches pipelines per scene and render
-//! targets per size, and returns the RGBA8 image with per-pass SDF evaluation counts.
+//! bind-group layouts, bindings, repeats, dispatch sizes) on a device it is handed, caches
+//! pipelines per scene and render targets per size, and returns the RGBA8 image with
+//! per-pass SDF evaluation counts. No binding slot or workgroup size is written here: every
+//! bind group comes from [`Renderer::bind`] over a pass's declared bindings, every dispatch
+//! from its declared `dispatch` and `workgroup`.
 
 use super::options::RenderOptions;
-use super::shaders::{self, BindingDef, PassDef};
+use super::shaders::{self, BindingDef, Dispatch, Manifest, PassDef, ResourceRef};
 use super::stats::EvalStats;
 use super::uniforms::{Globals, GLOBALS_SIZE};
 use raybeat_core::error::{Error, Result};
@@ -43,38 +46,79 @@ impl RenderOutput {
     }
 }
 
-struct ScenePipelines {
-    cone: wgpu::ComputePipeline,
-    march: wgpu::ComputePipeline,
-}
-
 struct Level {
     size: (u32, u32),
     texture: wgpu::Texture,
     view: wgpu::TextureView,
 }
 
+/// A resource the passes bind, under its manifest name: a buffer, or a texture chain (a
+/// plain texture is a chain of one level).
+enum Bound {
+    Buffer(wgpu::Buffer),
+    Textures(Vec<Level>),
+}
+
+/// What one binding's resource reference resolved to.
+enum Resolved<'a> {
+    Buffer(&'a wgpu::Buffer),
+    Texture(&'a Level),
+}
+
+/// The resources by manifest name, and the cone tile grid (the 2D size of a `grid: tiles` buffer).
+struct Table {
+    resources: HashMap<String, Bound>,
+    tiles: (u32, u32),
+}
+
+impl Table {
+    /// The resource `r` names at repeat index `i` ([`Manifest::resolve`]).
+    fn resolve(&self, r: &ResourceRef, i: Option<u32>, m: &Manifest) -> Result<Resolved<'_>> {
+        let (name, level) = m.resolve(r, i)?;
+        match (self.resources.get(name), level) {
+            (Some(Bound::Buffer(b)), None) => Ok(Resolved::Buffer(b)),
+            (Some(Bound::Textures(levels)), None) if levels.len() == 1 => Ok(Resolved::Texture(&levels[0])),
+            (Some(Bound::Textures(levels)), Some(k)) if (k as usize) < levels.len() => Ok(Resolved::Texture(&levels[k as usize])),
+            _ => Err(Error::Internal(format!("no resource {name:?} (level {level:?}) to bind"))),
+        }
+    }
+
+    /// The 2D size of `r` (a texture level, or a buffer laid out over the tile grid).
+    fn size_of(&self, r: &ResourceRef, i: Option<u32>, m: &Manifest) -> Result<(u32, u32)> {
+        match self.resolve(r, i, m)? {
+            Resolved::Texture(l) => Ok(l.size),
+            Resolved::Buffer(_) if m.resource(&r.name)?.grid.as_deref() == Some("tiles") => Ok(self.tiles),
+            Resolved::Buffer(_) => Err(Error::Internal(format!("buffer {:?} has no 2D size (no grid)", r.name))),
+        }
+    }
+
+    fn buffer(&self, name: &str) -> &wgpu::Buffer {
+        match &self.resources[name] {
+            Bound::Buffer(b) => b,
+            Bound::Textures(_) => panic!("{name} is a texture"),
+        }
+    }
+
+    fn texture(&self, name: &str) -> &wgpu::Texture {
+        match &self.resources[name] {
+            Bound::Textures(l) => &l[0].texture,
+            Bound::Buffer(_) => panic!("{name} is a buffer"),
+        }
+    }
+}
+
 struct Targets {
     width: u32,
     height: u32,
-    tiles: (u32, u32),
-    /// Kept alive with the bind groups that use it.
-    cone: wgpu::Buffer,
+    table: Table,
     cone_read: wgpu::Buffer,
-    hdr: Level,
-    down: Vec<Level>,
-    up: Vec<Level>,
-    ldr: Level,
     ldr_read: wgpu::Buffer,
     ldr_row: u32,
     hdr_read: wgpu::Buffer,
     hdr_row: u32,
-    cone_bg: wgpu::BindGroup,
-    march_bg: wgpu::BindGroup,
-    prefilter_bg: wgpu::BindGroup,
-    down_bgs: Vec<wgpu::BindGroup>,
-    up_bgs: Vec<wgpu::BindGroup>,
-    tonemap_bg: wgpu::BindGroup,
+    /// Per manifest pass, in order: one bind group and workgroup count per repeat index, in
+    /// dispatch order.
+    steps: Vec<Vec<(wgpu::BindGroup, [u32; 3])>>,
 }
 
 struct Layout {
@@ -86,9 +130,8 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     layouts: HashMap<String, Layout>,
-    post: HashMap<String, wgpu::ComputePipeline>,
-    scenes: HashMap<String, ScenePipelines>,
-    tools: HashMap<(String, String), wgpu::ComputePipeline>,
+    /// By (pass or tool, scene name; "" for a pass that is not per scene).
+    pipelines: HashMap<(String, String), wgpu::ComputePipeline>,
     globals: wgpu::Buffer,
     stats: wgpu::Buffer,
     stats_read: wgpu::Buffer,
@@ -123,12 +166,12 @@ fn binding_type(b: &BindingDef) -> wgpu::BindingType {
     }
 }
 
-fn tv(l: &Level) -> wgpu::BindingResource<'_> {
-    wgpu::BindingResource::TextureView(&l.view)
-}
-
 fn div_ceil(a: u32, b: u32) -> u32 {
     a.div_ceil(b)
+}
+
+fn pipeline_key(pass: &PassDef, scene: &SceneDef) -> (String, String) {
+    (pass.name.clone(), if pass.per_scene { scene.name.clone() } else { String::new() })
 }
 
 fn align_row(bytes: u32) -> u32 {
@@ -207,9 +250,7 @@ impl Renderer {
             device,
             queue,
             layouts,
-            post: HashMap::new(),
-            scenes: HashMap::new(),
-            tools: HashMap::new(),
+            pipelines: HashMap::new(),
             globals,
             stats,
             stats_read,
@@ -260,34 +301,42 @@ impl Renderer {
         Ok(pipeline)
     }
 
-    fn ensure_post(&mut self) -> Result<()> {
-        for name in ["bloom_prefilter", "bloom_down", "bloom_up", "tonemap"] {
-            if !self.post.contains_key(name) {
-                let p = self.build_pipeline(shaders::manifest().pass(name)?, None)?;
-                self.post.insert(name.to_string(), p);
-            }
+    /// The cached pipeline of `pass` (for `scene` if the pass is per scene), built on first use.
+    fn ensure_pipeline(&mut self, pass: &PassDef, scene: &SceneDef) -> Result<(String, String)> {
+        let key = pipeline_key(pass, scene);
+        if !self.pipelines.contains_key(&key) {
+            let p = self.build_pipeline(pass, pass.per_scene.then_some(scene))?;
+            self.pipelines.insert(key.clone(), p);
         }
-        Ok(())
+        Ok(key)
     }
 
-    fn ensure_scene(&mut self, scene: &SceneDef) -> Result<()> {
-        if !self.scenes.contains_key(&scene.name) {
-            let m = shaders::manifest();
-            let cone = self.build_pipeline(m.pass("cone")?, Some(scene))?;
-            let march = self.build_pipeline(m.pass("march")?, Some(scene))?;
-            self.scenes.insert(scene.name.clone(), ScenePipelines { cone, march });
-        }
-        Ok(())
+    /// A manifest tool's pipeline for `scene` (e.g. the Lipschitz probe), cached.
+    pub fn tool_pipeline(&mut self, tool: &str, scene: &SceneDef) -> Result<&wgpu::ComputePipeline> {
+        let key = self.ensure_pipeline(shaders::manifest().pass(tool)?, scene)?;
+        Ok(&self.pipelines[&key])
     }
 
-    /// A per-scene tool pipeline (e.g. the Lipschitz probe), cached.
-    pub fn tool_pipeline(&mut self, tool: &str, scene: &SceneDef) -> Result<(&wgpu::ComputePipeline, &wgpu::BindGroupLayout)> {
-        let key = (tool.to_string(), scene.name.clone());
-        if !self.tools.contains_key(&key) {
-            let p = self.build_pipeline(shaders::manifest().pass(tool)?, Some(scene))?;
-            self.tools.insert(key.clone(), p);
+    /// A tool's bind group from its declared bindings: `globals` and `stats` are the
+    /// renderer's, the other resources the caller's buffers, by manifest resource name.
+    pub fn tool_bind_group(&self, tool: &str, given: &[(&str, &wgpu::Buffer)]) -> Result<wgpu::BindGroup> {
+        let mut resources = HashMap::from([
+            ("globals".to_string(), Bound::Buffer(self.globals.clone())),
+            ("stats".to_string(), Bound::Buffer(self.stats.clone())),
+        ]);
+        for (name, buf) in given {
+            resources.insert(name.to_string(), Bound::Buffer((*buf).clone()));
         }
-        Ok((&self.tools[&key], &self.layouts[tool].bind_group))
+        self.bind(shaders::manifest().pass(tool)?, None, &Table { resources, tiles: (1, 1) })
+    }
+
+    /// Workgroups for `invocations` of a tool whose manifest dispatch is `given`.
+    pub fn tool_workgroups(&self, tool: &str, invocations: u32) -> Result<[u32; 3]> {
+        let pass = shaders::manifest().pass(tool)?;
+        match pass.dispatch {
+            Dispatch::Given(_) => Ok(pass.workgroups((invocations, 1))),
+            Dispatch::SizeOf(_) => Err(Error::Internal(format!("{tool}: dispatch is the size of a resource, not given"))),
+        }
     }
 
     pub fn globals_buffer(&self) -> &wgpu::Buffer {
@@ -309,33 +358,45 @@ impl Renderer {
         Level { size, texture, view }
     }
 
-    fn bind_group(&self, pass: &str, resources: &[(u32, wgpu::BindingResource<'_>)]) -> wgpu::BindGroup {
-        let entries: Vec<wgpu::BindGroupEntry> =
-            resources.iter().map(|(b, r)| wgpu::BindGroupEntry { binding: *b, resource: r.clone() }).collect();
-        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(pass),
-            layout: &self.layouts[pass].bind_group,
+    /// The one place a bind group is made: each of `pass`'s declared bindings, at its declared
+    /// binding number, gets the resource its `resource` reference names, resolved at repeat
+    /// index `i` in `table`.
+    fn bind(&self, pass: &PassDef, i: Option<u32>, table: &Table) -> Result<wgpu::BindGroup> {
+        let m = shaders::manifest();
+        let mut entries = Vec::with_capacity(pass.bindings.len());
+        for b in &pass.bindings {
+            let resource = match (b.is_buffer(), table.resolve(&b.resource, i, m)?) {
+                (true, Resolved::Buffer(buf)) => buf.as_entire_binding(),
+                (false, Resolved::Texture(l)) => wgpu::BindingResource::TextureView(&l.view),
+                _ => return Err(Error::Internal(format!("{}: binding {} ({}) names {:?} of the wrong type", pass.name, b.binding, b.kind, b.resource.name))),
+            };
+            entries.push(wgpu::BindGroupEntry { binding: b.binding, resource });
+        }
+        Ok(self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(&pass.name),
+            layout: &self.layouts[&pass.name].bind_group,
             entries: &entries,
-        })
+        }))
     }
 
-    fn ensure_targets(&mut self, width: u32, height: u32, tile: u32) {
+    fn ensure_targets(&mut self, width: u32, height: u32, tile: u32) -> Result<()> {
         let tiles = (div_ceil(width, tile), div_ceil(height, tile));
         if let Some(t) = &self.targets {
-            if t.width == width && t.height == height && t.tiles == tiles {
-                return;
+            if t.width == width && t.height == height && t.table.tiles == tiles {
+                return Ok(());
             }
         }
+        let m = shaders::manifest();
         let sampled = wgpu::TextureUsages::TEXTURE_BINDING;
         let hdr = self.texture("hdr", (width, height), HDR_FORMAT, sampled | wgpu::TextureUsages::COPY_SRC);
-        let levels = shaders::manifest().bloom_levels.max(2) as usize;
         let mut down = Vec::new();
         let mut size = (width, height);
-        for i in 0..levels {
+        for i in 0..m.levels("bloom_down")? {
             size = (div_ceil(size.0, 2).max(1), div_ceil(size.1, 2).max(1));
             down.push(self.texture(&format!("bloom down {i}"), size, HDR_FORMAT, sampled));
         }
-        let up: Vec<Level> = (0..levels - 1).map(|i| self.texture(&format!("bloom up {i}"), down[i].size, HDR_FORMAT, sampled)).collect();
+        let up: Vec<Level> =
+            (0..m.levels("bloom_up")? as usize).map(|i| self.texture(&format!("bloom up {i}"), down[i].size, HDR_FORMAT, sampled)).collect();
         let ldr = self.texture("ldr", (width, height), LDR_FORMAT, wgpu::TextureUsages::COPY_SRC);
         let cone = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("cone distances"),
@@ -356,40 +417,30 @@ impl Renderer {
         let ldr_read = readback("ldr readback", ldr_row as u64 * height as u64);
         let hdr_read = readback("hdr readback", hdr_row as u64 * height as u64);
         let cone_read = readback("cone readback", cone.size());
-        let g = || self.globals.as_entire_binding();
-        let cone_bg = self.bind_group("cone", &[(0, g()), (1, cone.as_entire_binding()), (2, self.stats.as_entire_binding())]);
-        let march_bg =
-            self.bind_group("march", &[(0, g()), (1, cone.as_entire_binding()), (2, self.stats.as_entire_binding()), (3, tv(&hdr))]);
-        let prefilter_bg = self.bind_group("bloom_prefilter", &[(0, g()), (1, tv(&hdr)), (2, tv(&down[0]))]);
-        let down_bgs = (1..levels).map(|i| self.bind_group("bloom_down", &[(0, g()), (1, tv(&down[i - 1])), (2, tv(&down[i]))])).collect();
-        let up_bgs = (0..levels - 1)
-            .map(|i| {
-                let src = if i == levels - 2 { &down[levels - 1] } else { &up[i + 1] };
-                self.bind_group("bloom_up", &[(0, g()), (1, tv(src)), (2, tv(&up[i])), (3, tv(&down[i]))])
-            })
-            .collect();
-        let tonemap_bg = self.bind_group("tonemap", &[(0, g()), (1, tv(&hdr)), (2, tv(&up[0])), (3, tv(&ldr))]);
-        self.targets = Some(Targets {
-            width,
-            height,
-            tiles,
-            cone,
-            cone_read,
-            hdr,
-            down,
-            up,
-            ldr,
-            ldr_read,
-            ldr_row,
-            hdr_read,
-            hdr_row,
-            cone_bg,
-            march_bg,
-            prefilter_bg,
-            down_bgs,
-            up_bgs,
-            tonemap_bg,
-        });
+        let resources = HashMap::from([
+            ("globals".to_string(), Bound::Buffer(self.globals.clone())),
+            ("stats".to_string(), Bound::Buffer(self.stats.clone())),
+            ("cone".to_string(), Bound::Buffer(cone)),
+            ("hdr".to_string(), Bound::Textures(vec![hdr])),
+            ("bloom_down".to_string(), Bound::Textures(down)),
+            ("bloom_up".to_string(), Bound::Textures(up)),
+            ("ldr".to_string(), Bound::Textures(vec![ldr])),
+        ]);
+        let table = Table { resources, tiles };
+        let mut steps = Vec::with_capacity(m.passes.len());
+        for pass in &m.passes {
+            let mut per_pass = Vec::new();
+            for i in m.iterations(pass)? {
+                let invocations = match &pass.dispatch {
+                    Dispatch::SizeOf(r) => table.size_of(r, i, m)?,
+                    Dispatch::Given(what) => return Err(Error::Internal(format!("frame pass {} has a caller-given dispatch ({what})", pass.name))),
+                };
+                per_pass.push((self.bind(pass, i, &table)?, pass.workgroups(invocations)));
+            }
+            steps.push(per_pass);
+        }
+        self.targets = Some(Targets { width, height, table, cone_read, ldr_read, ldr_row, hdr_read, hdr_row, steps });
+        Ok(())
     }
 
     /// Render `scene` for a resolved `frame` (see `rig::Rig::resolve`; parameters missing
@@ -405,47 +456,32 @@ impl Renderer {
         if !(opts.cone_stop >= 1.0 && opts.cone_stop.is_finite()) {
             return Err(Error::bad_input("cone stop", "must be >= 1 (stopping earlier would not be conservative)"));
         }
-        self.ensure_post()?;
-        self.ensure_scene(&def)?;
-        self.ensure_targets(width, height, opts.cone_tile);
+        let m = shaders::manifest();
+        let mut keys = Vec::with_capacity(m.passes.len());
+        for pass in &m.passes {
+            keys.push(self.ensure_pipeline(pass, &def)?);
+        }
+        self.ensure_targets(width, height, opts.cone_tile)?;
         let globals = Globals::new(frame, &def, width, height, opts);
         self.queue.write_buffer(&self.globals, 0, globals.as_bytes());
         self.queue.write_buffer(&self.stats, 0, &[0u8; STATS_BYTES as usize]);
 
         let t = self.targets.as_ref().expect("targets just ensured");
-        let sp = &self.scenes[&def.name];
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("frame"), timestamp_writes: None });
-            if opts.cone {
-                pass.set_pipeline(&sp.cone);
-                pass.set_bind_group(0, &t.cone_bg, &[]);
-                pass.dispatch_workgroups(div_ceil(t.tiles.0, 8), div_ceil(t.tiles.1, 8), 1);
+            let mut cp = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("frame"), timestamp_writes: None });
+            for ((pass, key), steps) in m.passes.iter().zip(&keys).zip(&t.steps) {
+                if let Some(w) = &pass.when {
+                    if globals.component(&w.globals, w.component)? != 1.0 {
+                        continue;
+                    }
+                }
+                cp.set_pipeline(&self.pipelines[key]);
+                for (bg, [x, y, z]) in steps {
+                    cp.set_bind_group(0, bg, &[]);
+                    cp.dispatch_workgroups(*x, *y, *z);
+                }
             }
-            pass.set_pipeline(&sp.march);
-            pass.set_bind_group(0, &t.march_bg, &[]);
-            pass.dispatch_workgroups(div_ceil(width, 8), div_ceil(height, 8), 1);
-
-            let grid = |s: (u32, u32)| (div_ceil(s.0, 8), div_ceil(s.1, 8));
-            pass.set_pipeline(&self.post["bloom_prefilter"]);
-            pass.set_bind_group(0, &t.prefilter_bg, &[]);
-            let (x, y) = grid(t.down[0].size);
-            pass.dispatch_workgroups(x, y, 1);
-            pass.set_pipeline(&self.post["bloom_down"]);
-            for (i, bg) in t.down_bgs.iter().enumerate() {
-                pass.set_bind_group(0, bg, &[]);
-                let (x, y) = grid(t.down[i + 1].size);
-                pass.dispatch_workgroups(x, y, 1);
-            }
-            pass.set_pipeline(&self.post["bloom_up"]);
-            for i in (0..t.up_bgs.len()).rev() {
-                pass.set_bind_group(0, &t.up_bgs[i], &[]);
-                let (x, y) = grid(t.up[i].size);
-                pass.dispatch_workgroups(x, y, 1);
-            }
-            pass.set_pipeline(&self.post["tonemap"]);
-            pass.set_bind_group(0, &t.tonemap_bg, &[]);
-            pass.dispatch_workgroups(div_ceil(width, 8), div_ceil(height, 8), 1);
         }
         let extent = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let copy = |enc: &mut wgpu::CommandEncoder, tex: &wgpu::Texture, buf: &wgpu::Buffer, row: u32| {
@@ -458,13 +494,14 @@ impl Renderer {
                 extent,
             );
         };
-        copy(&mut enc, &t.ldr.texture, &t.ldr_read, t.ldr_row);
+        copy(&mut enc, t.table.texture("ldr"), &t.ldr_read, t.ldr_row);
         if opts.read_hdr {
-            copy(&mut enc, &t.hdr.texture, &t.hdr_read, t.hdr_row);
+            copy(&mut enc, t.table.texture("hdr"), &t.hdr_read, t.hdr_row);
         }
         let read_cone = opts.read_cone && opts.cone;
         if read_cone {
-            enc.copy_buffer_to_buffer(&t.cone, 0, &t.cone_read, 0, t.cone.size());
+            let cone = t.table.buffer("cone");
+            enc.copy_buffer_to_buffer(cone, 0, &t.cone_read, 0, cone.size());
         }
         enc.copy_buffer_to_buffer(&self.stats, 0, &self.stats_read, 0, STATS_BYTES);
         let start = Instant::now();
@@ -491,7 +528,7 @@ impl Renderer {
         };
         let cone = if read_cone {
             let bytes = self.read_buffer(&t.cone_read)?;
-            let n = (t.tiles.0 * t.tiles.1) as usize;
+            let n = (t.table.tiles.0 * t.table.tiles.1) as usize;
             Some(bytes.chunks(4).take(n).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
         } else {
             None

@@ -4,6 +4,7 @@
 use raybeat_core::error::{Error, Result};
 use raybeat_core::scene::SceneDef;
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
 pub const MANIFEST_JSON: &str = include_str!("../../../shaders/manifest.json");
@@ -44,8 +45,32 @@ pub struct Manifest {
     pub version: u32,
     pub scene_slot: String,
     pub bloom_levels: u32,
+    pub resources: BTreeMap<String, ResourceDef>,
     pub passes: Vec<PassDef>,
     pub tools: Vec<PassDef>,
+}
+
+/// One entry of the manifest's `resources` (the sizes, usages and notes beyond these are
+/// documentation for both renderers).
+#[derive(Debug, Clone, Deserialize)]
+pub struct ResourceDef {
+    /// buffer | texture | texture_chain
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// texture_chain only: how many levels.
+    #[serde(default)]
+    pub levels: Option<LevelCount>,
+    /// A buffer laid out over a 2D grid: `"tiles"`, the cone tile grid.
+    #[serde(default)]
+    pub grid: Option<String>,
+}
+
+/// A chain's level count: the manifest value `of` (only `bloom_levels`) less `minus`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LevelCount {
+    pub of: String,
+    pub minus: u32,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -55,7 +80,94 @@ pub struct PassDef {
     pub files: Vec<String>,
     pub entry: String,
     pub workgroup: [u32; 3],
+    /// Runs only when this Globals component is 1 (absent: always).
+    #[serde(default)]
+    pub when: Option<When>,
+    /// Runs once per level of a chain (absent: once, with no repeat index).
+    #[serde(default)]
+    pub repeat: Option<Repeat>,
+    pub dispatch: Dispatch,
     pub bindings: Vec<BindingDef>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct When {
+    /// A Globals field name (`uniforms::FIELDS`).
+    pub globals: String,
+    pub component: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Order {
+    Ascending,
+    Descending,
+}
+
+/// `i` runs over the levels of the chain `over` from `from` to its last, in `order`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Repeat {
+    pub over: String,
+    pub from: u32,
+    pub order: Order,
+}
+
+/// How many invocations a pass runs (then ceil-divided by its workgroup size).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Dispatch {
+    /// One per texel of a texture (level), or per grid cell of a buffer with a `grid`.
+    SizeOf(ResourceRef),
+    /// The caller states the count (tools): `(n, 1, 1)`.
+    Given(String),
+}
+
+/// A level of a texture chain, relative to the pass's repeat index `i` or absolute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(untagged)]
+pub enum Level {
+    At(u32),
+    Rel(RelLevel),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum RelLevel {
+    #[serde(rename = "i")]
+    I,
+    #[serde(rename = "i-1")]
+    IMinus1,
+    #[serde(rename = "i+1")]
+    IPlus1,
+    #[serde(rename = "last")]
+    Last,
+}
+
+impl Level {
+    /// The level index in a chain of `count` levels at repeat index `i`, or None past its ends.
+    pub fn resolve(self, i: Option<u32>, count: u32) -> Option<u32> {
+        let at = match self {
+            Level::At(n) => Some(n),
+            Level::Rel(RelLevel::I) => i,
+            Level::Rel(RelLevel::IMinus1) => i.and_then(|i| i.checked_sub(1)),
+            Level::Rel(RelLevel::IPlus1) => i.map(|i| i + 1),
+            Level::Rel(RelLevel::Last) => count.checked_sub(1),
+        }?;
+        (at < count).then_some(at)
+    }
+}
+
+/// What a binding binds: a resource by name, one level of it for a chain, and the resource
+/// to use instead when that level is past the chain's end.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResourceRef {
+    pub name: String,
+    #[serde(default)]
+    pub level: Option<Level>,
+    #[serde(default, rename = "else")]
+    pub fallback: Option<Box<ResourceRef>>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -66,7 +178,14 @@ pub struct BindingDef {
     pub kind: String,
     #[serde(default)]
     pub format: Option<String>,
-    pub resource: String,
+    pub resource: ResourceRef,
+}
+
+impl BindingDef {
+    /// True for the kinds bound to a buffer (the others take a texture view).
+    pub fn is_buffer(&self) -> bool {
+        matches!(self.kind.as_str(), "uniform" | "storage_read" | "storage_read_write")
+    }
 }
 
 pub fn manifest() -> &'static Manifest {
@@ -82,6 +201,59 @@ impl Manifest {
             .chain(&self.tools)
             .find(|p| p.name == name)
             .ok_or_else(|| Error::Internal(format!("manifest has no pass {name:?}")))
+    }
+
+    /// A resource by name.
+    pub fn resource(&self, name: &str) -> Result<&ResourceDef> {
+        self.resources.get(name).ok_or_else(|| Error::Internal(format!("manifest has no resource {name:?}")))
+    }
+
+    /// How many levels the texture chain `name` has (1 for any other resource).
+    pub fn levels(&self, name: &str) -> Result<u32> {
+        match &self.resource(name)?.levels {
+            None => Ok(1),
+            Some(c) if c.of == "bloom_levels" => self
+                .bloom_levels
+                .checked_sub(c.minus)
+                .ok_or_else(|| Error::Internal(format!("resource {name}: bloom_levels < {}", c.minus))),
+            Some(c) => Err(Error::Internal(format!("resource {name}: levels of {:?} (only bloom_levels)", c.of))),
+        }
+    }
+
+    /// What `r` names at repeat index `i`: the resource and, for a texture chain, the level
+    /// (a level past the chain's end takes `r.else`). Both renderers bind by this rule.
+    pub fn resolve<'a>(&'a self, r: &'a ResourceRef, i: Option<u32>) -> Result<(&'a str, Option<u32>)> {
+        let def = self.resource(&r.name)?;
+        match (def.kind == "texture_chain", r.level) {
+            (false, None) => Ok((&r.name, None)),
+            (true, Some(level)) => match level.resolve(i, self.levels(&r.name)?) {
+                Some(k) => Ok((&r.name, Some(k))),
+                None => match &r.fallback {
+                    Some(f) => self.resolve(f, i),
+                    None => Err(Error::Internal(format!("{}: level {level:?} at i = {i:?} is past the chain's end", r.name))),
+                },
+            },
+            (false, Some(_)) => Err(Error::Internal(format!("resource {:?} is not a texture chain: it has no levels", r.name))),
+            (true, None) => Err(Error::Internal(format!("resource {:?} is a texture chain: name a level", r.name))),
+        }
+    }
+
+    /// The repeat indices of `pass` in dispatch order: `[None]` for a pass that runs once.
+    pub fn iterations(&self, pass: &PassDef) -> Result<Vec<Option<u32>>> {
+        let Some(r) = &pass.repeat else { return Ok(vec![None]) };
+        let mut v: Vec<Option<u32>> = (r.from..self.levels(&r.over)?).map(Some).collect();
+        if r.order == Order::Descending {
+            v.reverse();
+        }
+        Ok(v)
+    }
+}
+
+impl PassDef {
+    /// Workgroups to dispatch for `invocations` (x, y): ceil-divided by the declared size.
+    pub fn workgroups(&self, invocations: (u32, u32)) -> [u32; 3] {
+        let [x, y, _] = self.workgroup;
+        [invocations.0.div_ceil(x.max(1)), invocations.1.div_ceil(y.max(1)), 1]
     }
 }
 

@@ -6,6 +6,7 @@
 //! naga and checks names, offsets and sizes against [`FIELDS`] (never hand-counted).
 
 use super::options::RenderOptions;
+use raybeat_core::error::{Error, Result};
 use raybeat_core::frame::{ParamFrame, NUM_BANDS};
 use raybeat_core::scene::{LightKind, SceneDef, Tonemap, MAX_PARAMS};
 use bytemuck::{Pod, Zeroable};
@@ -176,6 +177,21 @@ impl Globals {
     pub fn as_bytes(&self) -> &[u8] {
         bytemuck::bytes_of(self)
     }
+
+    /// Component `component` of the field `name` (the manifest's `when` conditions read these).
+    pub fn component(&self, name: &str, component: usize) -> Result<f32> {
+        let f = field(name).ok_or_else(|| Error::Internal(format!("Globals has no field {name:?}")))?;
+        if component >= f.size / 4 {
+            return Err(Error::Internal(format!("Globals.{name} has {} components, not {}", f.size / 4, component + 1)));
+        }
+        let floats: &[f32] = bytemuck::cast_slice(self.as_bytes());
+        Ok(floats[f.offset / 4 + component])
+    }
+}
+
+/// The documented field `name`, if Globals has one.
+pub fn field(name: &str) -> Option<&'static FieldDoc> {
+    FIELDS.iter().find(|f| f.name == name)
 }
 
 /// The field table as Markdown (docs/render.md embeds it; `raybeat scenes --globals` prints it).
@@ -185,6 +201,35 @@ pub fn fields_markdown() -> String {
         s.push_str(&format!("| {} | {} | `{}` | {} | {} |\n", f.offset, f.size, f.name, f.meaning, f.source));
     }
     s.push_str(&format!("\nTotal size: {GLOBALS_SIZE} bytes ({} floats).\n", GLOBALS_SIZE / 4));
+    s
+}
+
+/// Where [`globals_typescript`] is committed, and the command that rewrites it.
+pub const GLOBALS_TS_PATH: &str = "web/src/generated/globals.ts";
+pub const GLOBALS_TS_REGENERATE: &str = "cargo test -p raybeat-render globals_typescript";
+
+/// The Globals layout for the page (`web/src/generated/globals.ts`): each field's first float
+/// index in the packed `Float32Array` and its length in floats, from [`FIELDS`].
+pub fn globals_typescript() -> String {
+    let doc = |f: &FieldDoc| format!("  /** {}. Source: {}. Bytes {}..{}. */\n", f.meaning.replace("*/", "* /"), f.source, f.offset, f.offset + f.size);
+    let mut s = format!(
+        "// Generated from server/render/src/uniforms.rs (FIELDS) by `BLESS=1 {GLOBALS_TS_REGENERATE}`; do not edit.\n\
+         // The WGSL Globals block (shaders/common/uniforms.wgsl) as the page packs it, one Float32Array:\n\
+         // packed[G.cam_up + 3] is cam_up.w.\n\n\
+         /** Size of the Globals block in bytes. */\nexport const GLOBALS_SIZE = {GLOBALS_SIZE};\n\n\
+         /** Floats in the Globals block. */\nexport const GLOBALS_FLOATS = {};\n\n\
+         /** First float index of each field (its byte offset / 4). */\nexport const G = {{\n",
+        GLOBALS_SIZE / 4
+    );
+    for f in FIELDS {
+        s.push_str(&doc(f));
+        s.push_str(&format!("  {}: {},\n", f.name, f.offset / 4));
+    }
+    s.push_str("} as const;\n\n/** Length of each field in floats. */\nexport const G_FLOATS = {\n");
+    for f in FIELDS {
+        s.push_str(&format!("  {}: {},\n", f.name, f.size / 4));
+    }
+    s.push_str("} as const;\n\n/** A Globals field name. */\nexport type GlobalsField = keyof typeof G;\n");
     s
 }
 
@@ -203,6 +248,13 @@ mod tests {
             end = f.offset + f.size;
         }
         assert_eq!(end, GLOBALS_SIZE);
+    }
+
+    /// web/src/generated/globals.ts is what FIELDS generates (the page's Globals offsets are
+    /// never hand-counted).
+    #[test]
+    fn globals_typescript_matches_the_committed_file() {
+        raybeat_core::generated::check_or_bless(GLOBALS_TS_PATH, &globals_typescript(), GLOBALS_TS_REGENERATE);
     }
 
     #[test]

@@ -156,3 +156,69 @@ fn manifest_states_the_globals_size_the_page_must_allocate() {
     let raw: serde_json::Value = serde_json::from_str(raybeat_render::shaders::MANIFEST_JSON).unwrap();
     assert_eq!(raw["resources"]["globals"]["size"].as_u64(), Some(GLOBALS_SIZE as u64));
 }
+
+/// One line per dispatch of the manifest's passes (and tools): what each declared binding
+/// binds and how the dispatch is sized, by `Manifest::resolve` (the rule the renderer binds
+/// by). web/tests/compose.test.ts writes the same lines with the page's `resolveRef`.
+fn bind_plan() -> String {
+    use raybeat_render::shaders::Dispatch;
+    let m = manifest();
+    let name = |r: &raybeat_render::shaders::ResourceRef, i: Option<u32>| match m.resolve(r, i).unwrap() {
+        (n, Some(k)) => format!("{n}[{k}]"),
+        (n, None) => n.to_string(),
+    };
+    let mut out = String::new();
+    for pass in m.passes.iter().chain(&m.tools) {
+        for i in m.iterations(pass).unwrap() {
+            out.push_str(&pass.name);
+            if let Some(i) = i {
+                out.push_str(&format!(" i={i}"));
+            }
+            if let Some(w) = &pass.when {
+                out.push_str(&format!(" when {}[{}]", w.globals, w.component));
+            }
+            out.push(':');
+            for b in &pass.bindings {
+                out.push_str(&format!(" @{} {}={}", b.binding, b.name, name(&b.resource, i)));
+            }
+            let dispatch = match &pass.dispatch {
+                Dispatch::SizeOf(r) => format!("size_of {}", name(r, i)),
+                Dispatch::Given(what) => format!("given {what}"),
+            };
+            let [x, y, z] = pass.workgroup;
+            out.push_str(&format!("; dispatch {dispatch}; workgroup {x}x{y}x{z}\n"));
+        }
+    }
+    out
+}
+
+/// The manifest's structured bindings resolve, for every dispatch of a frame, to the
+/// resources the renderers bound by hand before issue 17 (tests/vectors/bind_plan.txt; the
+/// page's test compares its own resolution with the same file).
+#[test]
+fn manifest_bindings_resolve_to_the_documented_bind_plan() {
+    let want = std::fs::read_to_string(crate::support::repo("tests/vectors/bind_plan.txt")).unwrap();
+    assert_eq!(bind_plan(), want);
+}
+
+#[test]
+fn manifest_names_only_declared_resources_and_globals_fields() {
+    use raybeat_render::shaders::Dispatch;
+    let m = manifest();
+    assert!(m.bloom_levels >= 2, "the bloom chain needs a down and an up level");
+    for pass in m.passes.iter().chain(&m.tools) {
+        for b in &pass.bindings {
+            let def = m.resource(&b.resource.name).unwrap_or_else(|e| panic!("{}: {e}", pass.name));
+            assert_eq!(b.is_buffer(), def.kind == "buffer", "{}: binding {} ({}) names {} ({})", pass.name, b.binding, b.kind, b.resource.name, def.kind);
+        }
+        if let Some(w) = &pass.when {
+            let f = raybeat_render::uniforms::field(&w.globals).unwrap_or_else(|| panic!("{}: no Globals field {}", pass.name, w.globals));
+            assert!(w.component < f.size / 4, "{}: {}[{}]", pass.name, w.globals, w.component);
+        }
+        if let Some(r) = &pass.repeat {
+            assert_eq!(m.resource(&r.over).unwrap().kind, "texture_chain", "{}: repeat over {}", pass.name, r.over);
+        }
+        let tool = m.tools.iter().any(|t| t.name == pass.name);
+        assert_eq!(matches!(pass.dispatch, Dispatch::Given(_)), tool, "{}: only tools have a caller-given dispatch", pass.name);
+    }
+}

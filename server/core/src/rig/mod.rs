@@ -20,6 +20,7 @@ use std::collections::BTreeMap;
 
 /// One parameter's driver: value = offset + gain * signal(source), smoothed with time
 /// constant `smoothing_s` seconds, clamped to [min, max] and to the parameter's range.
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mapping {
     pub param: String,

@@ -60,23 +60,15 @@ pub fn lipschitz_probe(
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
-    let globals_buf = renderer.globals_buffer().clone();
-    let (pipeline, layout) = renderer.tool_pipeline("lipschitz", scene)?;
-    let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("probe"),
-        layout,
-        entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: globals_buf.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: out.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 2, resource: probe_buf.as_entire_binding() },
-        ],
-    });
+    let bg = renderer.tool_bind_group("lipschitz", &[("probe_out", &out), ("probe", &probe_buf)])?;
+    let [x, y, z] = renderer.tool_workgroups("lipschitz", invocations)?;
+    let pipeline = renderer.tool_pipeline("lipschitz", scene)?;
     let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("probe") });
     {
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("probe"), timestamp_writes: None });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &bg, &[]);
-        pass.dispatch_workgroups(invocations.div_ceil(64), 1, 1);
+        pass.dispatch_workgroups(x, y, z);
     }
     enc.copy_buffer_to_buffer(&out, 0, &read, 0, 16);
     renderer.queue().submit([enc.finish()]);

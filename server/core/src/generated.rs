@@ -1,0 +1,35 @@
+//! Files generated from the Rust definitions and committed for the page
+//! (`web/src/generated/`): each is pinned by a test that regenerates it in memory and fails
+//! when the committed copy differs. `BLESS=1` makes the test write the file instead, as the
+//! golden images do.
+
+use std::path::PathBuf;
+
+/// The repository root (two folders above this crate).
+pub fn repo_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Compares `text` with the committed file at `path` (relative to the repository root); with
+/// `BLESS=1` writes it instead. `regenerate` is the command that rewrites it (put in the
+/// failure message). Panics on a difference or a missing file: for tests only.
+pub fn check_or_bless(path: &str, text: &str, regenerate: &str) {
+    let full = repo_root().join(path);
+    if std::env::var("BLESS").as_deref() == Ok("1") {
+        if let Some(dir) = full.parent() {
+            std::fs::create_dir_all(dir).unwrap_or_else(|e| panic!("create {}: {e}", dir.display()));
+        }
+        std::fs::write(&full, text).unwrap_or_else(|e| panic!("write {}: {e}", full.display()));
+        return;
+    }
+    let committed = std::fs::read_to_string(&full).unwrap_or_else(|e| panic!("{path}: {e}; generate it with `BLESS=1 {regenerate}`"));
+    if committed != text {
+        let line = committed.lines().zip(text.lines()).position(|(a, b)| a != b).unwrap_or(committed.lines().count().min(text.lines().count()));
+        panic!(
+            "{path} differs from what the Rust definitions generate (first at line {}):\n  committed: {:?}\n  generated: {:?}\nregenerate it with `BLESS=1 {regenerate}` and commit it",
+            line + 1,
+            committed.lines().nth(line).unwrap_or("<end of file>"),
+            text.lines().nth(line).unwrap_or("<end of file>"),
+        );
+    }
+}
