@@ -7,11 +7,13 @@
 //! * [`scene`]    the scene catalog (parameters, ranges, default drivers)
 //! * [`signal`]   the frame signals a mapping reads ("hits.bass", "lfo:sway", ...)
 //! * [`rig`]      how frame signals drive scene parameters and the camera
+//! * [`generated`] the check behind the committed files generated for the page
 //! * [`pipeline`] Analyzer + mood tracker: [`analyze_song`] (offline) and [`LivePipeline`]
 
 pub mod audio;
 pub mod error;
 pub mod frame;
+pub mod generated;
 pub mod mood;
 pub mod pipeline;
 pub mod rig;
