@@ -5,15 +5,18 @@
 //! catalog, the WebSocket (`ws.rs`, messages in `protocol.rs`), the FPGA scene table and
 //! frame socket (`fpga_ws.rs`) and the built page (`web/dist`).
 
-pub mod error;
+mod error;
 pub mod fpga_ws;
-pub mod json;
-pub mod library;
-pub mod openapi;
-pub mod params;
+mod json;
+mod library;
+mod openapi;
+mod params;
 pub mod protocol;
-pub mod songs;
-pub mod ws;
+mod songs;
+mod ws;
+
+pub use error::{ApiError, ErrorBody};
+pub use library::{SongInfo, SongStatus};
 
 use raybeat_core::frame::ParamFrame;
 use axum::extract::{DefaultBodyLimit, State};

@@ -1,6 +1,6 @@
 //! Shared helpers for the API tests: a server state in a temporary folder.
 
-use raybeat_api::library::SongStatus;
+use raybeat_api::SongStatus;
 use raybeat_api::{AppState, ServerConfig};
 use std::time::{Duration, Instant};
 
