@@ -3,18 +3,11 @@
 //! when the committed copy differs. `BLESS=1` makes the test write the file instead, as the
 //! golden images do.
 
-use std::path::PathBuf;
-
-/// The repository root (two folders above this crate).
-pub fn repo_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 /// Compares `text` with the committed file at `path` (relative to the repository root); with
 /// `BLESS=1` writes it instead. `regenerate` is the command that rewrites it (put in the
 /// failure message). Panics on a difference or a missing file: for tests only.
 pub fn check_or_bless(path: &str, text: &str, regenerate: &str) {
-    let full = repo_root().join(path);
+    let full = crate::source_tree().join(path);
     if std::env::var("BLESS").as_deref() == Ok("1") {
         if let Some(dir) = full.parent() {
             std::fs::create_dir_all(dir).unwrap_or_else(|e| panic!("create {}: {e}", dir.display()));

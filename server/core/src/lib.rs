@@ -24,3 +24,10 @@ pub mod size;
 pub use error::{Error, Result};
 pub use frame::ParamFrame;
 pub use pipeline::{analyze_song, LivePipeline, SongData};
+
+/// The source tree this build came from: the workspace root, two folders above each crate.
+/// `rtl/`, `shaders/` and `web/` are looked for there when no setting names them.
+pub fn source_tree() -> std::path::PathBuf {
+    let krate = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    krate.ancestors().nth(2).unwrap_or(krate).to_path_buf()
+}

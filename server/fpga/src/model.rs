@@ -32,20 +32,14 @@ impl ModelSpec {
 /// Cores per ring of the served model (see docs/fpga.md for the sweep).
 pub const DEFAULT_CORES: u32 = 8;
 
-/// The repository this crate was built from (the workspace root, two levels above the crate).
-fn source_tree() -> PathBuf {
-    let krate = Path::new(env!("CARGO_MANIFEST_DIR"));
-    krate.ancestors().nth(2).unwrap_or(krate).to_path_buf()
-}
-
 /// The `rtl/` folder: `RAYBEAT_RTL_DIR`, else the one in this source tree.
 pub fn rtl_dir() -> PathBuf {
-    std::env::var_os("RAYBEAT_RTL_DIR").map(PathBuf::from).unwrap_or_else(|| source_tree().join("rtl"))
+    std::env::var_os("RAYBEAT_RTL_DIR").map(PathBuf::from).unwrap_or_else(|| raybeat_core::source_tree().join("rtl"))
 }
 
 /// Default cache for built models: `RAYBEAT_FPGA_CACHE`, else `target/fpga-sim`.
 pub fn default_cache_dir() -> PathBuf {
-    std::env::var_os("RAYBEAT_FPGA_CACHE").map(PathBuf::from).unwrap_or_else(|| source_tree().join("target").join("fpga-sim"))
+    std::env::var_os("RAYBEAT_FPGA_CACHE").map(PathBuf::from).unwrap_or_else(|| raybeat_core::source_tree().join("target").join("fpga-sim"))
 }
 
 /// The Verilator executable: `RAYBEAT_VERILATOR`, else `verilator` on the PATH.

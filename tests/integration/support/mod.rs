@@ -13,10 +13,9 @@ pub mod signals;
 use std::path::PathBuf;
 use std::process::Command;
 
-/// A path in this repository (the tests are built from `server/cli`, two levels down).
+/// A path in this repository.
 pub fn repo(rel: &str) -> PathBuf {
-    let krate = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    krate.ancestors().nth(2).expect("server/cli sits two levels below the repository").join(rel)
+    raybeat_core::source_tree().join(rel)
 }
 
 /// For a test that must have the process to itself (it changes the environment, or measures
