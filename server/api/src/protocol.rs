@@ -79,25 +79,19 @@ mod tests {
             format!("{}export {}\n\n", T::docs().unwrap_or_default(), T::decl(cfg))
         }
         let cfg = Config::new().with_large_int("number");
-        let mut s = format!(
+        let header = format!(
             "// Generated from server/api/src/{{protocol,params,library}}.rs (ts-rs) by `BLESS=1 {PROTOCOL_TS_REGENERATE}`; do not edit.\n\n\
              import type {{ Mapping, ParamFrame }} from './frame';\n\n\
              /** Version of the WebSocket protocol (`hello.v`). */\nexport const PROTOCOL_VERSION = {PROTOCOL_VERSION};\n\n"
         );
-        for d in [
+        raybeat_core::generated::typescript_file(&header, [
             decl::<ClientMsg>(&cfg),
             decl::<ServerMsg<'static>>(&cfg),
             decl::<ParamsView>(&cfg),
             decl::<ParamsPatch>(&cfg),
             decl::<SongKind>(&cfg),
             decl::<SongInfo>(&cfg),
-        ] {
-            s.push_str(&d);
-        }
-        // ts-rs leaves a space after each `{ `; no line ends in one here.
-        let mut out: String = s.trim_end().lines().map(|l| format!("{}\n", l.trim_end())).collect();
-        out.shrink_to_fit();
-        out
+        ])
     }
 
     /// web/src/generated/protocol.ts is what these definitions generate: the page's

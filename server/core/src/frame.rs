@@ -229,13 +229,13 @@ mod tests {
             format!("{}export {}\n\n", T::docs().unwrap_or_default(), T::decl(cfg))
         }
         let cfg = Config::new().with_large_int("number");
-        let mut s = format!(
+        let header = format!(
             "// Generated from server/core/src/frame.rs and rig/mod.rs (ts-rs) by `BLESS=1 {FRAME_TS_REGENERATE}`; do not edit.\n\n\
              /** Version of the serialised frame layout. */\nexport const FRAME_VERSION = {FRAME_VERSION};\n\
              /** Spectrum bands in every frame. */\nexport const NUM_BANDS = {NUM_BANDS};\n\
              /** Points of the downsampled waveform. */\nexport const WAVEFORM_POINTS = {WAVEFORM_POINTS};\n\n"
         );
-        for d in [
+        crate::generated::typescript_file(&header, [
             decl::<Groups>(&cfg),
             decl::<Beat>(&cfg),
             decl::<Mood>(&cfg),
@@ -243,13 +243,7 @@ mod tests {
             decl::<Camera>(&cfg),
             decl::<ParamFrame>(&cfg),
             decl::<crate::rig::Mapping>(&cfg),
-        ] {
-            s.push_str(&d);
-        }
-        // ts-rs leaves a space after each `{ `; no line ends in one here.
-        let mut out: String = s.trim_end().lines().map(|l| format!("{}\n", l.trim_end())).collect();
-        out.shrink_to_fit();
-        out
+        ])
     }
 
     /// web/src/generated/frame.ts is what these definitions generate: the page's ParamFrame

@@ -3,6 +3,15 @@
 //! when the committed copy differs. `BLESS=1` makes the test write the file instead, as the
 //! golden images do.
 
+/// A generated TypeScript file: `header`, then each declaration (ts-rs output, each ending
+/// in a blank line), with the trailing spaces ts-rs leaves after each `{ ` removed and one
+/// newline at the end.
+pub fn typescript_file(header: &str, decls: impl IntoIterator<Item = String>) -> String {
+    let mut s = header.to_string();
+    s.extend(decls);
+    s.trim_end().lines().map(|l| format!("{}\n", l.trim_end())).collect()
+}
+
 /// Compares `text` with the committed file at `path` (relative to the repository root); with
 /// `BLESS=1` writes it instead. `regenerate` is the command that rewrites it (put in the
 /// failure message). Panics on a difference or a missing file: for tests only.
