@@ -166,10 +166,6 @@ fn binding_type(b: &BindingDef) -> wgpu::BindingType {
     }
 }
 
-fn div_ceil(a: u32, b: u32) -> u32 {
-    a.div_ceil(b)
-}
-
 fn pipeline_key(pass: &PassDef, scene: &SceneDef) -> (String, String) {
     (pass.name.clone(), if pass.per_scene { scene.name.clone() } else { String::new() })
 }
@@ -380,7 +376,7 @@ impl Renderer {
     }
 
     fn ensure_targets(&mut self, width: u32, height: u32, tile: u32) -> Result<()> {
-        let tiles = (div_ceil(width, tile), div_ceil(height, tile));
+        let tiles = (width.div_ceil(tile), height.div_ceil(tile));
         if let Some(t) = &self.targets {
             if t.width == width && t.height == height && t.table.tiles == tiles {
                 return Ok(());
@@ -392,7 +388,7 @@ impl Renderer {
         let mut down = Vec::new();
         let mut size = (width, height);
         for i in 0..m.levels("bloom_down")? {
-            size = (div_ceil(size.0, 2).max(1), div_ceil(size.1, 2).max(1));
+            size = (size.0.div_ceil(2).max(1), size.1.div_ceil(2).max(1));
             down.push(self.texture(&format!("bloom down {i}"), size, HDR_FORMAT, sampled));
         }
         let up: Vec<Level> =
