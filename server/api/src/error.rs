@@ -57,7 +57,9 @@ impl IntoResponse for ApiError {
 impl From<raybeat_core::Error> for ApiError {
     fn from(e: raybeat_core::Error) -> Self {
         match &e {
+            raybeat_core::Error::OverLimit { code, .. } => ApiError::new(StatusCode::PAYLOAD_TOO_LARGE, code, e.to_string()),
             raybeat_core::Error::BadInput { .. } => ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "bad_input", e.to_string()),
+            raybeat_core::Error::Busy(_) => ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "busy", e.to_string()),
             raybeat_core::Error::Unavailable(_) => ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "unavailable", e.to_string()),
             _ => ApiError::internal(e.to_string()),
         }

@@ -38,13 +38,22 @@ pub fn frame_message(width: u32, height: u32, index: u64, rgb: &[u8]) -> Vec<u8>
 pub fn error_code(e: &Error) -> &'static str {
     match e {
         Error::BadInput { .. } => "bad_input",
+        Error::OverLimit { code, .. } => code,
         Error::Unavailable(_) => "unavailable",
+        Error::Busy(_) => "busy",
         Error::Io { .. } | Error::Internal(_) => "internal",
     }
 }
 
+/// Seconds a client told `busy` should wait before it tries again.
+pub const BUSY_RETRY_S: u32 = 5;
+
 fn error_json(e: &Error) -> String {
-    serde_json::json!({"type": "error", "code": error_code(e), "message": e.to_string()}).to_string()
+    let mut v = serde_json::json!({"type": "error", "code": error_code(e), "message": e.to_string()});
+    if matches!(e, Error::Busy(_)) {
+        v["retry_after_s"] = BUSY_RETRY_S.into();
+    }
+    v.to_string()
 }
 
 /// Serve one client until it leaves.

@@ -9,20 +9,22 @@ mod error;
 pub mod fpga_ws;
 mod json;
 mod library;
+pub mod net;
 mod openapi;
 mod params;
 pub mod protocol;
+pub mod security;
 mod songs;
 mod ws;
 
 pub use error::{ApiError, ErrorBody};
-pub use library::{SongInfo, SongStatus};
+pub use library::{SongInfo, SongKind, SongStatus};
 
 use raybeat_core::frame::ParamFrame;
 use axum::extract::{DefaultBodyLimit, State};
 use axum::response::{Html, IntoResponse};
 use axum::{Json, Router};
-use library::{Library, SongKind};
+use library::{Library, LibraryConfig};
 use params::{ParamsStore, ParamsView};
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -40,6 +42,16 @@ pub struct ServerConfig {
     /// The built page (`npm run build` writes `web/dist`).
     pub web_dir: PathBuf,
     pub max_upload_bytes: usize,
+    /// Largest accepted parameter body (PUT/PATCH /api/params), bytes.
+    pub max_params_bytes: usize,
+    /// Caps on every decoded song (duration, decoded size).
+    pub limits: raybeat_core::audio::decode::DecodeLimits,
+    /// Analysis worker threads.
+    pub analysis_workers: usize,
+    /// Who may use the server (origins, hosts, token): `security.rs`.
+    pub access: security::Access,
+    /// Connection timeouts and limits: `net.rs`.
+    pub net: net::NetLimits,
     /// How far ahead of the reported playback position frames are sent (seconds).
     pub lead_s: f64,
     /// `None` keeps parameters in memory only (tests).
@@ -55,6 +67,11 @@ impl ServerConfig {
             data_dir,
             web_dir: PathBuf::from("web/dist"),
             max_upload_bytes: 200 * 1024 * 1024,
+            max_params_bytes: params::MAX_BODY_BYTES,
+            limits: raybeat_core::audio::decode::DecodeLimits::server_default(),
+            analysis_workers: library::default_workers(),
+            access: security::Access::for_addr(addr, None),
+            net: net::NetLimits::default(),
             lead_s: 0.05,
         }
     }
@@ -83,12 +100,17 @@ impl AppState {
             None => ParamsStore::new_default(),
         };
         let uploads = config.data_dir.join("uploads");
-        let library = Library::new(uploads.clone(), raybeat_core::audio::analyzer::AnalyzerConfig::default());
+        let mut lib_cfg = LibraryConfig::new(raybeat_core::audio::analyzer::AnalyzerConfig::default());
+        lib_cfg.limits = config.limits;
+        lib_cfg.workers = config.analysis_workers;
+        let library = Library::new(uploads.clone(), lib_cfg);
+        // An upload cut off by a crash or kill -9 leaves its temporary file: nothing refers to it.
+        library::remove_stale_incoming(&uploads);
 
         let demo = raybeat_core::audio::demo::demo_song();
         let demo_path = config.data_dir.join("demo.wav");
         std::fs::write(&demo_path, raybeat_core::audio::decode::encode_wav_i16(&demo.audio)).map_err(|e| raybeat_core::Error::io(&demo_path, e))?;
-        library.add_decoded("demo".into(), "raybeat demo".into(), SongKind::Demo, demo_path, demo.audio.clone());
+        library.add_decoded("demo", "raybeat demo", SongKind::Demo, demo_path, demo.audio.clone());
 
         if let Some(dir) = &config.music_dir {
             library.scan_dir(dir, SongKind::Library)?;
@@ -99,8 +121,23 @@ impl AppState {
         let (params_tx, _) = broadcast::channel(64);
         let (latest, _) = watch::channel(Arc::new(ParamFrame::silent(0.0)));
         let fpga = Arc::new(raybeat_fpga::FpgaService::new(config.data_dir.join("fpga-models")));
+        spawn_fpga_reaper(Arc::downgrade(&fpga));
         Ok(AppState { config: Arc::new(config), library, params: Arc::new(RwLock::new(params)), params_tx, latest_frame: Arc::new(latest), fpga })
     }
+}
+
+/// A model nobody rendered with for this long is stopped (its process and memory freed).
+pub const FPGA_IDLE_STOP: std::time::Duration = std::time::Duration::from_secs(30);
+
+/// Stops idle FPGA models every few seconds, for as long as the service exists.
+fn spawn_fpga_reaper(fpga: std::sync::Weak<raybeat_fpga::FpgaService>) {
+    tokio::spawn(async move {
+        loop {
+            tokio::time::sleep(std::time::Duration::from_secs(5)).await;
+            let Some(svc) = fpga.upgrade() else { return };
+            let _ = tokio::task::spawn_blocking(move || svc.reap_idle(FPGA_IDLE_STOP)).await;
+        }
+    });
 }
 
 macro_rules! routes {
@@ -144,13 +181,10 @@ pub fn app(state: AppState) -> Router {
         .route("/api/{*rest}", axum::routing::any(unknown_api))
         .route("/api/", axum::routing::any(unknown_api))
         .route("/api", axum::routing::any(unknown_api))
-        .layer(DefaultBodyLimit::max(limit))
-        .with_state(state);
-    if has_page {
-        api.fallback_service(static_files)
-    } else {
-        api.fallback(no_page)
-    }
+        .layer(DefaultBodyLimit::max(limit));
+    let routes = if has_page { api.fallback_service(static_files) } else { api.fallback(no_page) };
+    // Host, Origin and token checks before everything, the page's static files included.
+    routes.layer(axum::middleware::from_fn_with_state(state.clone(), security::guard)).with_state(state)
 }
 
 async fn unknown_api(method: axum::http::Method, uri: axum::http::Uri) -> error::ApiError {
@@ -167,7 +201,7 @@ async fn no_page() -> impl IntoResponse {
 #[derive(serde::Deserialize, utoipa::IntoParams)]
 pub struct FpgaQuery {
     /// FPGA scene: a name, alias or webgpu_scene of `GET /api/fpga/scenes` (e.g. box, crosses, lattice).
-    pub scene: String,
+    pub scene: Option<String>,
 }
 
 /// The FPGA scene table, as `rtl/scenes/scenes.json` declares it (names, ids, levels, the
@@ -179,10 +213,22 @@ pub async fn fpga_scenes() -> Json<serde_json::Value> {
 
 /// Frames of the Verilator GPU model driven by the newest live ParamFrame (docs/fpga.md).
 #[utoipa::path(get, path = "/api/fpga/ws", params(FpgaQuery), responses((status = 101, description = "WebSocket upgrade: binary RBF1 frames and JSON stats")))]
-pub async fn fpga_socket(ws: axum::extract::WebSocketUpgrade, axum::extract::Query(q): axum::extract::Query<FpgaQuery>, State(st): State<AppState>) -> axum::response::Response {
+pub async fn fpga_socket(
+    axum::extract::Query(q): axum::extract::Query<FpgaQuery>,
+    State(st): State<AppState>,
+    ws: Result<axum::extract::WebSocketUpgrade, axum::extract::ws::rejection::WebSocketUpgradeRejection>,
+) -> axum::response::Response {
+    // The scene is checked first, so a request without one hears why in JSON.
+    let Some(scene) = q.scene else {
+        return error::ApiError::bad_request("the query parameter 'scene' is missing (GET /api/fpga/scenes lists them)").into_response();
+    };
+    let ws = match ws {
+        Ok(ws) => ws,
+        Err(e) => return e.into_response(),
+    };
     let frames = st.latest_frame.subscribe();
     let service = st.fpga.clone();
-    ws.on_upgrade(move |socket| fpga_ws::serve_socket(socket, q.scene, frames, service))
+    ws.on_upgrade(move |socket| fpga_ws::serve_socket(socket, scene, frames, service))
 }
 
 #[utoipa::path(get, path = "/api/health", responses((status = 200, description = "server is up")))]
@@ -196,12 +242,9 @@ pub async fn scenes(State(_st): State<AppState>) -> Json<serde_json::Value> {
     Json(raybeat_core::scene::catalog_json().clone())
 }
 
-/// Serves [`app`] on `listener` until `shutdown` completes.
+/// Serves [`app`] on `listener` until `shutdown` completes, with the timeouts and the
+/// connection limit of `state.config.net` (`net.rs`).
 pub async fn serve(listener: tokio::net::TcpListener, state: AppState, shutdown: impl std::future::Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
-    // Frames are small writes at 60 Hz: without TCP_NODELAY, Nagle's algorithm holds a
-    // frame until the previous one is acknowledged (tens of ms with delayed ACKs).
-    let listener = axum::serve::ListenerExt::tap_io(listener, |tcp| {
-        let _ = tcp.set_nodelay(true);
-    });
-    axum::serve(listener, app(state)).with_graceful_shutdown(shutdown).await
+    let limits = state.config.net;
+    net::serve(listener, app(state), limits, shutdown).await
 }

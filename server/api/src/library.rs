@@ -1,18 +1,17 @@
 //! The song library: the embedded demo song, the files of `--music DIR`, and uploads.
-//! Each song is decoded and analysed in the background; its status and progress are
-//! visible through the REST API and broadcast to WebSocket sessions.
+//! Each song is decoded and analysed by a fixed number of worker threads (a queue, not a
+//! thread per song: memory stays at workers x one song however many arrive), run at a lower
+//! CPU priority than the frame streams; status and progress are visible through the REST
+//! API and broadcast to WebSocket sessions.
 
 use raybeat_core::audio::analyzer::AnalyzerConfig;
-use raybeat_core::audio::decode::{self, DecodedAudio};
+use raybeat_core::audio::decode::{self, Container, DecodeLimits, DecodedAudio, Probe};
 use raybeat_core::pipeline::{self, SongData};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, RwLock};
+use std::sync::{mpsc, Arc, Mutex, RwLock, Weak};
 use tokio::sync::broadcast;
-
-/// Extensions picked up from `--music DIR`.
-pub const AUDIO_EXTENSIONS: &[&str] = &["wav", "flac", "mp3", "ogg", "oga"];
 
 #[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, utoipa::ToSchema)]
@@ -49,6 +48,8 @@ pub struct Song {
     pub kind: SongKind,
     /// The playable file served at `/api/songs/{id}/audio`.
     pub path: PathBuf,
+    /// Its container: from the content once probed or decoded, from the extension before.
+    pub container: Option<Container>,
     pub status: SongStatus,
     pub duration_s: Option<f64>,
     pub sample_rate: Option<u32>,
@@ -120,11 +121,44 @@ pub struct ProgressEvent {
     pub status: &'static str,
 }
 
+/// Work for an analysis worker.
+enum Job {
+    /// Decode the song's file, then analyse it.
+    File { id: String, path: PathBuf },
+    /// Analyse audio already in memory (the demo song).
+    Decoded { id: String, audio: DecodedAudio },
+}
+
+/// How the library runs its background work.
+#[derive(Debug, Clone)]
+pub struct LibraryConfig {
+    pub analyzer: AnalyzerConfig,
+    /// Caps on every decode (duration, decoded size).
+    pub limits: DecodeLimits,
+    /// Analysis worker threads (each holds at most one song's audio).
+    pub workers: usize,
+    /// Niceness of the worker threads (0 = as the server; 10 leaves the frame streams first).
+    pub nice: i32,
+}
+
+impl LibraryConfig {
+    pub fn new(analyzer: AnalyzerConfig) -> Self {
+        LibraryConfig { analyzer, limits: DecodeLimits::server_default(), workers: default_workers(), nice: 10 }
+    }
+}
+
+/// Half the cores, 1 to 4: on 2 cores one worker leaves a core to the streams.
+pub fn default_workers() -> usize {
+    std::thread::available_parallelism().map(|n| n.get() / 2).unwrap_or(1).clamp(1, 4)
+}
+
 pub struct Library {
     songs: RwLock<BTreeMap<String, Song>>,
     pub uploads_dir: PathBuf,
     pub cfg: AnalyzerConfig,
+    pub limits: DecodeLimits,
     pub progress_tx: broadcast::Sender<ProgressEvent>,
+    jobs: Mutex<mpsc::Sender<Job>>,
 }
 
 /// Song ids are `[a-z0-9][a-z0-9_-]*`, at most 96 bytes: safe in paths and URLs.
@@ -152,10 +186,46 @@ pub fn slug(name: &str) -> String {
     if s.is_empty() { "song".into() } else { s }
 }
 
+/// A fresh id based on `base` that no song in `songs` has.
+fn unique_id_in(songs: &BTreeMap<String, Song>, base: &str) -> String {
+    let base = slug(base);
+    if !songs.contains_key(&base) {
+        return base;
+    }
+    (2..).map(|n| format!("{base}-{n}")).find(|id| !songs.contains_key(id)).expect("unbounded")
+}
+
+/// Lowers the calling thread's CPU priority (on Linux a thread id names one thread, so
+/// only this worker is reniced). Failure only costs the priority, so it is ignored.
+fn renice_this_thread(nice: i32) {
+    let _ = rustix::process::setpriority_process(Some(rustix::thread::gettid()), nice);
+}
+
 impl Library {
-    pub fn new(uploads_dir: PathBuf, cfg: AnalyzerConfig) -> Arc<Self> {
+    pub fn new(uploads_dir: PathBuf, cfg: LibraryConfig) -> Arc<Self> {
         let (progress_tx, _) = broadcast::channel(256);
-        Arc::new(Library { songs: RwLock::new(BTreeMap::new()), uploads_dir, cfg, progress_tx })
+        let (tx, rx) = mpsc::channel::<Job>();
+        let rx = Arc::new(Mutex::new(rx));
+        let lib = Arc::new(Library {
+            songs: RwLock::new(BTreeMap::new()),
+            uploads_dir,
+            cfg: cfg.analyzer,
+            limits: cfg.limits,
+            progress_tx,
+            jobs: Mutex::new(tx),
+        });
+        for n in 0..cfg.workers.max(1) {
+            let rx = Arc::clone(&rx);
+            let weak = Arc::downgrade(&lib);
+            let nice = cfg.nice;
+            // Workers hold the library weakly: when the last AppState goes, the queue's
+            // sender goes with it and the workers end.
+            let _ = std::thread::Builder::new().name(format!("analysis-{n}")).spawn(move || {
+                renice_this_thread(nice);
+                worker(&rx, &weak)
+            });
+        }
+        lib
     }
 
     pub fn list(&self) -> Vec<SongInfo> {
@@ -166,8 +236,9 @@ impl Library {
         self.songs.read().unwrap().get(id).map(Song::info)
     }
 
-    pub fn path(&self, id: &str) -> Option<PathBuf> {
-        self.songs.read().unwrap().get(id).map(|s| s.path.clone())
+    /// The song's file and the media type to serve it as (always `audio/*`).
+    pub fn audio_file(&self, id: &str) -> Option<(PathBuf, Option<&'static str>)> {
+        self.songs.read().unwrap().get(id).map(|s| (s.path.clone(), s.container.map(Container::mime)))
     }
 
     pub fn data(&self, id: &str) -> Option<SongStatus> {
@@ -178,64 +249,70 @@ impl Library {
         self.songs.read().unwrap().get(id).map(|s| s.kind)
     }
 
-    /// A fresh id based on `base` that no song has yet.
-    pub fn unique_id(&self, base: &str) -> String {
-        let songs = self.songs.read().unwrap();
-        let base = slug(base);
-        if !songs.contains_key(&base) {
-            return base;
-        }
-        (2..).map(|n| format!("{base}-{n}")).find(|id| !songs.contains_key(id)).unwrap()
-    }
-
     pub fn remove(&self, id: &str) -> Option<Song> {
         self.songs.write().unwrap().remove(id)
     }
 
-    /// Adds a decoded song and analyses it on a blocking thread. Returns its info.
-    pub fn add_decoded(self: &Arc<Self>, id: String, title: String, kind: SongKind, path: PathBuf, audio: DecodedAudio) -> SongInfo {
-        let song = Song {
-            id: id.clone(),
-            title,
-            kind,
-            path,
-            status: SongStatus::Analyzing(0.0),
-            duration_s: Some(audio.duration_s()),
-            sample_rate: Some(audio.sample_rate),
-            channels: Some(audio.channels),
-        };
+    fn queue(&self, job: Job) {
+        // The workers end only when the library does, so a send cannot fail while we exist.
+        let _ = self.jobs.lock().unwrap().send(job);
+    }
+
+    /// Inserts a song under a fresh id derived from `title`, all under one lock (two songs
+    /// of the same name can never get the same id); `place` runs under that lock with the
+    /// id and returns the song's path (an upload renames its file there).
+    fn insert_new(&self, id_base: &str, title: &str, kind: SongKind, container: Option<Container>, place: impl FnOnce(&str) -> std::io::Result<PathBuf>) -> std::io::Result<(String, SongInfo)> {
+        let mut songs = self.songs.write().unwrap();
+        let id = unique_id_in(&songs, id_base);
+        let path = place(&id)?;
+        let song = Song { id: id.clone(), title: title.to_string(), kind, path, container, status: SongStatus::Analyzing(0.0), duration_s: None, sample_rate: None, channels: None };
         let info = song.info();
-        self.songs.write().unwrap().insert(id.clone(), song);
-        let lib = Arc::clone(self);
-        tokio::task::spawn_blocking(move || lib.analyze(&id, audio));
+        songs.insert(id.clone(), song);
+        Ok((id, info))
+    }
+
+    /// Adds a decoded song (the demo) and queues its analysis. Returns its info.
+    pub fn add_decoded(&self, id_base: &str, title: &str, kind: SongKind, path: PathBuf, audio: DecodedAudio) -> SongInfo {
+        let (id, mut info) = self.insert_new(id_base, title, kind, Some(Container::Wav), |_| Ok(path)).expect("nothing to fail");
+        self.set_format(&id, audio.sample_rate, audio.channels, Some(audio.duration_s()));
+        info.duration_s = Some(audio.duration_s());
+        self.queue(Job::Decoded { id, audio });
         info
     }
 
-    /// Adds a file whose decoding happens in the background too (library scans at start-up).
-    pub fn add_file(self: &Arc<Self>, id: String, title: String, kind: SongKind, path: PathBuf) {
-        let song = Song {
-            id: id.clone(),
-            title,
-            kind,
-            path: path.clone(),
-            status: SongStatus::Analyzing(0.0),
-            duration_s: None,
-            sample_rate: None,
-            channels: None,
-        };
-        self.songs.write().unwrap().insert(id.clone(), song);
-        let lib = Arc::clone(self);
-        tokio::task::spawn_blocking(move || match contain_panic("decoding", || decode::decode_file(&path)) {
-            Ok(audio) => {
-                if let Some(s) = lib.songs.write().unwrap().get_mut(&id) {
-                    s.duration_s = Some(audio.duration_s());
-                    s.sample_rate = Some(audio.sample_rate);
-                    s.channels = Some(audio.channels);
-                }
-                lib.analyze(&id, audio)
-            }
-            Err(e) => lib.set_status(&id, SongStatus::Failed(e.to_string())),
-        });
+    /// Adds an upload that passed [`decode::probe_file`]: the file at `incoming` is renamed
+    /// to `<id>.<extension of its detected container>` in the uploads folder, under the same
+    /// lock that reserves the id, and its analysis is queued.
+    pub fn add_upload(&self, title: &str, probe: &Probe, incoming: &Path) -> std::io::Result<SongInfo> {
+        let dir = self.uploads_dir.clone();
+        let ext = probe.container.extension();
+        let (id, mut info) = self.insert_new(title, title, SongKind::Upload, Some(probe.container), |id| {
+            let path = dir.join(format!("{id}.{ext}"));
+            std::fs::rename(incoming, &path)?;
+            Ok(path)
+        })?;
+        self.set_format(&id, probe.sample_rate, probe.channels, probe.duration_s);
+        (info.sample_rate, info.channels, info.duration_s) = (Some(probe.sample_rate), Some(probe.channels), probe.duration_s);
+        let path = self.songs.read().unwrap().get(&id).map(|s| s.path.clone()).expect("just added");
+        self.queue(Job::File { id, path });
+        Ok(info)
+    }
+
+    /// Adds a file whose decoding waits for a worker (library scans at start-up).
+    pub fn add_file(&self, title: &str, kind: SongKind, path: PathBuf) {
+        let container = path.extension().and_then(|e| e.to_str()).and_then(Container::from_extension);
+        let p = path.clone();
+        if let Ok((id, _)) = self.insert_new(title, title, kind, container, |_| Ok(p)) {
+            self.queue(Job::File { id, path });
+        }
+    }
+
+    fn set_format(&self, id: &str, rate: u32, channels: u16, duration_s: Option<f64>) {
+        if let Some(s) = self.songs.write().unwrap().get_mut(id) {
+            s.sample_rate = Some(rate);
+            s.channels = Some(channels);
+            s.duration_s = duration_s.or(s.duration_s);
+        }
     }
 
     fn set_status(&self, id: &str, status: SongStatus) {
@@ -257,6 +334,33 @@ impl Library {
         let _ = self.progress_tx.send(ProgressEvent { song: id.to_string(), progress, status: label });
     }
 
+    fn still_listed(&self, id: &str) -> bool {
+        self.songs.read().unwrap().contains_key(id)
+    }
+
+    /// Runs one job on the calling worker thread.
+    fn run_job(&self, job: Job) {
+        let (id, audio) = match job {
+            Job::Decoded { id, audio } => (id, audio),
+            Job::File { id, path } => {
+                if !self.still_listed(&id) {
+                    return; // deleted while queued
+                }
+                match contain_panic("decoding", || decode::decode_file_limited(&path, &self.limits)) {
+                    Ok(d) => {
+                        if let Some(s) = self.songs.write().unwrap().get_mut(&id) {
+                            s.container = Some(d.container);
+                        }
+                        self.set_format(&id, d.audio.sample_rate, d.audio.channels, Some(d.audio.duration_s()));
+                        (id, d.audio)
+                    }
+                    Err(e) => return self.set_status(&id, SongStatus::Failed(e.to_string())),
+                }
+            }
+        };
+        self.analyze(&id, audio);
+    }
+
     fn analyze(&self, id: &str, audio: DecodedAudio) {
         let mut last = -1.0f32;
         let result = contain_panic("analysis", || {
@@ -273,25 +377,54 @@ impl Library {
         }
     }
 
-    /// Scans `dir` (not recursively) for audio files.
-    pub fn scan_dir(self: &Arc<Self>, dir: &Path, kind: SongKind) -> raybeat_core::Result<usize> {
+    /// Scans `dir` (not recursively) for audio files of every container the decoder reads
+    /// (so every format an upload may be stored as is found again at restart).
+    pub fn scan_dir(&self, dir: &Path, kind: SongKind) -> raybeat_core::Result<usize> {
         let rd = std::fs::read_dir(dir).map_err(|e| raybeat_core::Error::io(dir, e))?;
         let mut paths: Vec<PathBuf> = rd
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.is_file())
-            .filter(|p| {
-                p.extension()
-                    .and_then(|e| e.to_str())
-                    .is_some_and(|e| AUDIO_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
-            })
+            .filter(|p| p.extension().and_then(|e| e.to_str()).and_then(Container::from_extension).is_some())
             .collect();
         paths.sort();
         for p in &paths {
             let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("song");
-            let id = self.unique_id(stem);
-            self.add_file(id, stem.to_string(), kind, p.clone());
+            self.add_file(stem, kind, p.clone());
         }
         Ok(paths.len())
+    }
+}
+
+/// Prefix of an upload's temporary file while its body arrives (`.incoming-*.part`).
+pub const INCOMING_PREFIX: &str = ".incoming-";
+
+/// A fresh temporary path in `dir` for an arriving upload.
+pub fn incoming_path(dir: &Path) -> PathBuf {
+    static SEQ: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = SEQ.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    dir.join(format!("{INCOMING_PREFIX}{}-{n}.part", std::process::id()))
+}
+
+/// Removes temporary upload files a previous run left (a crash mid-upload).
+pub fn remove_stale_incoming(dir: &Path) {
+    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    for e in rd.flatten() {
+        if e.file_name().to_string_lossy().starts_with(INCOMING_PREFIX) {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// A worker's loop: one job at a time until the library is gone.
+fn worker(rx: &Mutex<mpsc::Receiver<Job>>, lib: &Weak<Library>) {
+    loop {
+        let job = match rx.lock() {
+            Ok(r) => r.recv(),
+            Err(_) => return,
+        };
+        let Ok(job) = job else { return };
+        let Some(lib) = lib.upgrade() else { return };
+        lib.run_job(job);
     }
 }
 

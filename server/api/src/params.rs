@@ -55,10 +55,14 @@ pub struct ParamsPut {
     pub mappings: Vec<Mapping>,
 }
 
+/// Largest parameter body accepted (PUT/PATCH): every scene's settings fit in a few kB.
+pub const MAX_BODY_BYTES: usize = 64 * 1024;
+
 /// `PATCH /api/params` and the WebSocket `set_params`: every field optional. An override
 /// set to `null` is removed; `reset_mappings` names parameters that go back to their default driver.
 #[cfg_attr(test, derive(ts_rs::TS))]
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct ParamsPatch {
     #[serde(default)]
     pub scene: Option<String>,
@@ -171,16 +175,16 @@ impl ParamsStore {
 fn scene_def(name: &str, field: &str) -> ApiResult<&'static scene::SceneDef> {
     scene::catalog()
         .get(name)
-        .ok_or_else(|| ApiError::invalid(field, format!("unknown scene '{name}' (GET /api/scenes lists them)")))
+        .ok_or_else(|| ApiError::invalid(field, format!("unknown scene '{}' (GET /api/scenes lists them)", super::songs::clip(name))))
 }
 
 fn check_override(def: &scene::SceneDef, name: &str, v: f32) -> ApiResult<()> {
-    let field = format!("overrides.{name}");
+    let field = format!("overrides.{}", super::songs::clip(name));
     let p = def
         .params
         .iter()
         .find(|p| p.name == name)
-        .ok_or_else(|| ApiError::invalid(&field, format!("scene '{}' has no parameter '{name}'", def.name)))?;
+        .ok_or_else(|| ApiError::invalid(&field, format!("scene '{}' has no such parameter", def.name)))?;
     if !v.is_finite() {
         return Err(ApiError::invalid(&field, "must be a finite number"));
     }

@@ -3,6 +3,12 @@
 //! (the newest replaces a stale one, so a slow client drops frames and never queues them or
 //! slows anyone else); control messages go through a small bounded queue.
 //!
+//! Idle costs nothing: frames are computed only while a song plays (or live audio arrives);
+//! a paused or idle session sends one frame when something changes and otherwise sleeps.
+//! Every [`PING_EVERY`] the server pings; a client silent for three of those is gone.
+//! Control messages queue up to [`MAX_QUEUED_BYTES`] per session; beyond that a client that
+//! stopped reading loses them rather than growing the server.
+//!
 //! Clock: the page reports `audio.currentTime` (`position`); the server extrapolates from
 //! the last report with a monotonic clock and re-anchors on every report, so the song clock
 //! is the audio's and never a sum of frame deltas.
@@ -22,16 +28,43 @@ use axum::extract::State;
 use axum::response::Response;
 use futures_util::{SinkExt, StreamExt};
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, watch};
 
 /// Largest accepted message (a live PCM chunk of 1 s at 192 kHz is 768 kB).
 const MAX_MESSAGE_BYTES: usize = 2 << 20;
+/// How often the server pings a session (keeps the connection's idle timer from firing on
+/// a paused page, and finds clients that vanished).
+pub const PING_EVERY: Duration = Duration::from_secs(20);
+/// Control messages queued for one session, in bytes, before further ones are dropped.
+pub const MAX_QUEUED_BYTES: usize = 1 << 20;
 
 #[utoipa::path(get, path = "/api/ws", responses((status = 101, description = "WebSocket upgrade; messages in docs/protocol.md")))]
-pub async fn ws_handler(ws: WebSocketUpgrade, State(st): State<AppState>) -> Response {
-    ws.max_message_size(MAX_MESSAGE_BYTES).on_upgrade(move |socket| session(socket, st))
+pub async fn ws_handler(ws: WebSocketUpgrade, State(st): State<AppState>, auth: Option<axum::Extension<super::security::Authorized>>) -> Response {
+    // Without the token (a --public-view watcher) a session may play and watch, not change parameters.
+    let may_change = auth.is_none_or(|a| a.0 .0);
+    ws.max_message_size(MAX_MESSAGE_BYTES).on_upgrade(move |socket| session(socket, st, may_change))
+}
+
+/// The bounded control queue of one session.
+struct Outbox {
+    tx: mpsc::UnboundedSender<Message>,
+    queued: Arc<AtomicUsize>,
+}
+
+impl Outbox {
+    /// Queues `msg` unless the session already has [`MAX_QUEUED_BYTES`] waiting.
+    fn send(&self, msg: Message, len: usize) {
+        if self.queued.fetch_add(len, Ordering::AcqRel) + len > MAX_QUEUED_BYTES {
+            self.queued.fetch_sub(len, Ordering::AcqRel);
+            return;
+        }
+        if self.tx.send(msg).is_err() {
+            self.queued.fetch_sub(len, Ordering::AcqRel);
+        }
+    }
 }
 
 enum Mode {
@@ -45,7 +78,8 @@ struct Session {
     mode: Mode,
     rig: Rig,
     overrides: BTreeMap<String, f32>,
-    ctl: mpsc::Sender<Message>,
+    may_change: bool,
+    ctl: Outbox,
     frames: watch::Sender<Option<Utf8Bytes>>,
 }
 
@@ -61,7 +95,14 @@ fn to_text(msg: &ServerMsg) -> Utf8Bytes {
 impl Session {
     fn send_ctl(&self, msg: &ServerMsg) {
         // A full queue means the client stopped reading: drop control messages rather than grow.
-        let _ = self.ctl.try_send(Message::Text(to_text(msg)));
+        let text = to_text(msg);
+        let len = text.len();
+        self.ctl.send(Message::Text(text), len);
+    }
+
+    /// True while frames must be computed 60 times a second: a song playing, live audio.
+    fn streaming(&self) -> bool {
+        matches!(self.mode, Mode::Song { playing: true, .. } | Mode::Live { .. })
     }
 
     fn error(&self, code: &str, message: &str) {
@@ -167,6 +208,9 @@ impl Session {
                     }
                 }
             }
+            ClientMsg::SetParams { .. } if !self.may_change => {
+                self.error("unauthorized", "this session has no access token: it may watch, not change parameters");
+            }
             ClientMsg::SetParams { patch } => {
                 let result = super::params::apply_patch(&self.st, patch);
                 if let Err(e) = result {
@@ -201,24 +245,32 @@ impl Session {
     }
 }
 
-async fn session(socket: WebSocket, st: AppState) {
+async fn session(socket: WebSocket, st: AppState, may_change: bool) {
     let (mut sink, mut stream) = socket.split();
-    let (ctl, mut ctl_rx) = mpsc::channel::<Message>(64);
+    let (ctl_tx, mut ctl_rx) = mpsc::unbounded_channel::<Message>();
+    let queued = Arc::new(AtomicUsize::new(0));
     let (frames, mut frames_rx) = watch::channel::<Option<Utf8Bytes>>(None);
 
+    let sent = queued.clone();
     let sender = tokio::spawn(async move {
         loop {
-            let msg = tokio::select! {
+            let (msg, queued_len) = tokio::select! {
                 biased;
-                m = ctl_rx.recv() => match m { Some(m) => m, None => break },
+                m = ctl_rx.recv() => match m {
+                    Some(m) => { let n = message_len(&m); (m, n) }
+                    None => break,
+                },
                 r = frames_rx.changed() => {
                     if r.is_err() { break; }
                     let text = frames_rx.borrow_and_update().clone();
-                    match text { Some(t) => Message::Text(t), None => continue }
+                    match text { Some(t) => (Message::Text(t), 0), None => continue }
                 }
             };
-            if sink.send(msg).await.is_err() {
-                break; // the client left
+            let closing = matches!(msg, Message::Close(_));
+            let r = sink.send(msg).await;
+            sent.fetch_sub(queued_len, Ordering::AcqRel);
+            if r.is_err() || closing {
+                break; // the client left, or we closed
             }
         }
     });
@@ -226,26 +278,53 @@ async fn session(socket: WebSocket, st: AppState) {
     let (rig, overrides) = st.params.read().unwrap().rig();
     let mut params_rx = st.params_tx.subscribe();
     let mut progress_rx = st.library.progress_tx.subscribe();
-    let mut s = Session { st: st.clone(), mode: Mode::Idle, rig, overrides, ctl, frames };
+    let ctl = Outbox { tx: ctl_tx, queued };
+    let mut s = Session { st: st.clone(), mode: Mode::Idle, rig, overrides, may_change, ctl, frames };
     let mut ticker = tokio::time::interval(Duration::from_secs_f64(1.0 / s.st.library.cfg.fps as f64));
     ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let mut pinger = tokio::time::interval_at(tokio::time::Instant::now() + PING_EVERY, PING_EVERY);
+    let mut last_heard = Instant::now();
 
     loop {
+        // Whether this turn changed what a paused session shows (one frame then, not 60 a second).
+        let mut refresh = false;
         tokio::select! {
-            _ = ticker.tick() => s.tick(),
-            m = stream.next() => match m {
-                Some(Ok(Message::Text(t))) => s.handle_text(t.as_str()),
-                Some(Ok(Message::Binary(b))) => s.handle_binary(&b),
-                Some(Ok(Message::Close(_))) | None | Some(Err(_)) => break,
-                Some(Ok(_)) => {} // ping/pong are answered by axum
-            },
-            p = params_rx.recv() => match p {
-                Ok(view) => s.params_changed(&view),
-                Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => {
-                    let view = s.st.params.read().unwrap().view();
-                    s.params_changed(&view);
+            _ = ticker.tick(), if s.streaming() => s.tick(),
+            _ = pinger.tick() => {
+                if last_heard.elapsed() > 3 * PING_EVERY {
+                    break; // not even a pong for a minute: the client is gone
                 }
-                Err(_) => {}
+                s.ctl.send(Message::Ping(Default::default()), 0);
+            }
+            m = stream.next() => {
+                last_heard = Instant::now();
+                match m {
+                    Some(Ok(Message::Text(t))) => { s.handle_text(t.as_str()); refresh = true; }
+                    Some(Ok(Message::Binary(b))) => s.handle_binary(&b),
+                    Some(Ok(Message::Close(_))) | None => break,
+                    Some(Err(e)) => {
+                        // An over-long message: say so with 1009 instead of vanishing (1006).
+                        if e.to_string().to_ascii_lowercase().contains("too long") {
+                            let reason = format!("message over the {} MB limit", MAX_MESSAGE_BYTES >> 20);
+                            s.ctl.send(Message::Close(Some(axum::extract::ws::CloseFrame { code: 1009, reason: reason.into() })), 0);
+                            let _ = tokio::time::timeout(Duration::from_secs(1), sender).await;
+                            return;
+                        }
+                        break;
+                    }
+                    Some(Ok(_)) => {} // ping/pong: answered by axum, counted as heard
+                }
+            },
+            p = params_rx.recv() => {
+                match p {
+                    Ok(view) => s.params_changed(&view),
+                    Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => {
+                        let view = s.st.params.read().unwrap().view();
+                        s.params_changed(&view);
+                    }
+                    Err(_) => {}
+                }
+                refresh = true;
             },
             e = progress_rx.recv() => {
                 if let Ok(e) = e {
@@ -253,12 +332,24 @@ async fn session(socket: WebSocket, st: AppState) {
                     if mine || e.status != "analyzing" {
                         s.send_ctl(&ServerMsg::AnalysisProgress { song: &e.song, progress: e.progress, status: e.status });
                     }
+                    refresh = mine && e.status == "ready";
                 }
             }
+        }
+        if refresh && matches!(s.mode, Mode::Song { playing: false, .. }) {
+            s.tick();
         }
         if sender.is_finished() {
             break;
         }
     }
     sender.abort();
+}
+
+/// Bytes a queued control message counts for.
+fn message_len(m: &Message) -> usize {
+    match m {
+        Message::Text(t) => t.len(),
+        _ => 0,
+    }
 }

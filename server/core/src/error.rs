@@ -14,9 +14,18 @@ pub enum Error {
     /// or an out-of-range parameter. `what` names the file or the parameter.
     #[error("{what}: {reason}")]
     BadInput { what: String, reason: String },
+    /// The input is well-formed but exceeds a configured limit (a song's duration, its
+    /// decoded size): bad input too, told apart so the API can answer 413. `code` is the
+    /// API's error code (`too_long`, `too_large`), `reason` names the limit and its setting.
+    #[error("{what}: {reason}")]
+    OverLimit { what: String, reason: String, code: &'static str },
     /// The program's own file I/O failed (its data folder, a cache, a temporary file).
     #[error("{path}: {source}")]
     Io { path: PathBuf, source: std::io::Error },
+    /// A shared resource is fully in use (every FPGA model process a server may run): try
+    /// again later.
+    #[error("{0}")]
+    Busy(String),
     /// A runtime facility is missing or failed (GPU adapter, ffmpeg, Verilator, ...).
     #[error("{0}")]
     Unavailable(String),
@@ -38,7 +47,7 @@ impl Error {
     }
     /// True for errors caused by the input rather than by this program or the machine.
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, Error::BadInput { .. })
+        matches!(self, Error::BadInput { .. } | Error::OverLimit { .. })
     }
 }
 

@@ -69,13 +69,20 @@ impl From<SourceError> for String {
     }
 }
 
+/// Longest source name accepted (`lfo:` plus a name of up to 32 bytes fits).
+pub const MAX_SOURCE_LEN: usize = 40;
+
 const KNOWN: &str = "levels.<g>, hits.<g>, hit_integrals.<g> (g = bass|mid|high|all), beat.phase, beat.pulse, beat.bar_phase, onset.strength, mood.energy, mood.valence, lfo:<name>, band:<0-63>, time, const";
 
 impl Source {
     pub fn parse(s: &str) -> Result<Source, SourceError> {
+        // A source is a short name: a long one is refused before it is echoed or stored.
+        if s.len() > MAX_SOURCE_LEN {
+            return Err(SourceError(format!("a source is at most {MAX_SOURCE_LEN} bytes (this one is {})", s.len())));
+        }
         let bad = || SourceError(format!("unknown source {s:?} (known: {KNOWN})"));
         if let Some(name) = s.strip_prefix("lfo:") {
-            if name.is_empty() {
+            if name.is_empty() || !name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-') {
                 return Err(bad());
             }
             return Ok(Source::Lfo(name.to_string()));
@@ -164,8 +171,16 @@ mod tests {
 
     #[test]
     fn malformed_sources_are_rejected() {
-        for s in ["", "hits", "hits.treble", "band:", "band:64", "band:-1", "lfo:", "beat.tempo", "levels.bass.x"] {
+        for s in ["", "hits", "hits.treble", "band:", "band:64", "band:-1", "lfo:", "lfo:a b", "lfo:<script>", "beat.tempo", "levels.bass.x"] {
             assert!(Source::parse(s).is_err(), "{s}");
         }
+    }
+
+    #[test]
+    fn a_long_source_is_refused_without_being_echoed() {
+        let long = format!("lfo:{}", "x".repeat(10 << 20));
+        let e = Source::parse(&long).unwrap_err().to_string();
+        assert!(e.len() < 200 && e.contains("at most 40 bytes"), "{} bytes: {}", e.len(), &e[..e.len().min(200)]);
+        assert!(Source::parse(&format!("lfo:{}", "x".repeat(36))).is_ok(), "a 40-byte source is within the limit");
     }
 }

@@ -7,6 +7,7 @@ use super::sdf::FpgaScene;
 use raybeat_core::{Error, Result};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
+use std::os::unix::process::CommandExt;
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::time::SystemTime;
 
@@ -75,10 +76,19 @@ fn newest_source(dir: &Path) -> SystemTime {
 /// Build (or reuse) the harness for `spec` under `cache_dir`; returns its path.
 /// A cached build is reused while it is newer than every file under `rtl/`.
 pub fn build(spec: ModelSpec, cache_dir: &Path) -> Result<PathBuf> {
+    build_unless(spec, cache_dir, &|| false)
+}
+
+/// As [`build`], polling `cancelled` while the build runs: when it turns true the build
+/// (make and every compiler it started) is killed and Err(Unavailable) returned.
+pub fn build_unless(spec: ModelSpec, cache_dir: &Path, cancelled: &dyn Fn() -> bool) -> Result<PathBuf> {
     let rtl = rtl_dir();
     if !rtl.join("Makefile").is_file() {
         return Err(Error::Unavailable(format!("RTL sources not found at {} (set RAYBEAT_RTL_DIR)", rtl.display())));
     }
+    // make runs inside rtl/: a relative cache (the server's default data folder is
+    // `raybeat-data`) must be made absolute here, or the model lands under rtl/.
+    let cache_dir = std::path::absolute(cache_dir).map_err(|e| Error::io(cache_dir, e))?;
     let out = cache_dir.join(spec.dir_name());
     let exe = out.join("harness");
     // Tests run in parallel threads and several processes (cargo test, make -C rtl test) share
@@ -95,7 +105,8 @@ pub fn build(spec: ModelSpec, cache_dir: &Path) -> Result<PathBuf> {
         }
     }
     check_verilator()?;
-    let res = Command::new("make")
+    let mut cmd = Command::new("make");
+    cmd
         .arg("-s")
         .arg("-C")
         .arg(&rtl)
@@ -106,13 +117,67 @@ pub fn build(spec: ModelSpec, cache_dir: &Path) -> Result<PathBuf> {
         .arg(format!("OBJ={}", out.display()))
         .arg(format!("VERILATOR={}", verilator_exe()))
         .args(spec.quick_build.then_some("COPT=-O0"))
-        .output()
-        .map_err(|e| Error::Unavailable(format!("cannot run make: {e}")))?;
-    if !res.status.success() || !exe.is_file() {
-        let msg = String::from_utf8_lossy(&res.stdout).to_string() + &String::from_utf8_lossy(&res.stderr);
+        // its own process group, so a cancelled build takes the compilers with it
+        .process_group(0)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let mut child = cmd.spawn().map_err(|e| Error::Unavailable(format!("cannot run make: {e}")))?;
+    let pgid = child.id() as i32;
+    running_builds().lock().map(|mut v| v.push(pgid)).ok();
+    let forget = || {
+        running_builds().lock().map(|mut v| v.retain(|p| *p != pgid)).ok();
+    };
+    // Read the output on threads so a chatty build never blocks on a full pipe.
+    let drain = |r: Option<Box<dyn Read + Send>>| std::thread::spawn(move || {
+        let mut s = String::new();
+        if let Some(mut r) = r {
+            let _ = r.read_to_string(&mut s);
+        }
+        s
+    });
+    let out_t = drain(child.stdout.take().map(|r| Box::new(r) as Box<dyn Read + Send>));
+    let err_t = drain(child.stderr.take().map(|r| Box::new(r) as Box<dyn Read + Send>));
+    let status = loop {
+        if let Some(st) = child.try_wait().map_err(|e| Error::Unavailable(format!("make: {e}")))? {
+            forget();
+            break st;
+        }
+        if cancelled() {
+            kill_group(pgid);
+            let _ = child.wait();
+            forget();
+            let _ = std::fs::remove_file(&exe); // a half-linked harness must not be reused
+            return Err(Error::Unavailable("the model build was cancelled: nobody is waiting for it".into()));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    };
+    let msg = out_t.join().unwrap_or_default() + &err_t.join().unwrap_or_default();
+    if !status.success() || !exe.is_file() {
         return Err(Error::Internal(format!("building the Verilator model failed: {}", msg.trim())));
     }
     Ok(exe)
+}
+
+/// Process groups of the builds running now (each make in its own group, so that killing
+/// the group takes its compilers too).
+fn running_builds() -> &'static std::sync::Mutex<Vec<i32>> {
+    static BUILDS: std::sync::OnceLock<std::sync::Mutex<Vec<i32>>> = std::sync::OnceLock::new();
+    BUILDS.get_or_init(Default::default)
+}
+
+fn kill_group(pgid: i32) {
+    if let Some(pid) = rustix::process::Pid::from_raw(pgid) {
+        let _ = rustix::process::kill_process_group(pid, rustix::process::Signal::KILL);
+    }
+}
+
+/// Kills every model build still running (a server that stops must not leave compilers
+/// behind: they are in their own process groups, out of reach of the terminal's Ctrl-C).
+pub fn kill_running_builds() {
+    if let Ok(v) = running_builds().lock() {
+        v.iter().copied().for_each(kill_group);
+    }
 }
 
 /// A frame from the simulator.

@@ -1,2 +1,3 @@
+mod hostile;
 mod router;
 mod server;

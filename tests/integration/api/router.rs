@@ -1,47 +1,12 @@
 //! The router driven directly (no socket): REST behaviour, errors and persistence.
 
 use crate::support::server as common;
+use common::{call, get, json, json_req, multipart};
 
 use axum::body::Body;
 use axum::http::{Request, StatusCode};
-use http_body_util::BodyExt;
-use raybeat_api::{app, ROUTES};
+use raybeat_api::ROUTES;
 use std::time::Duration;
-use tower::ServiceExt;
-
-async fn call(state: &raybeat_api::AppState, req: Request<Body>) -> (StatusCode, axum::http::HeaderMap, Vec<u8>) {
-    let res = app(state.clone()).oneshot(req).await.unwrap();
-    let status = res.status();
-    let headers = res.headers().clone();
-    let body = res.into_body().collect().await.unwrap().to_bytes().to_vec();
-    (status, headers, body)
-}
-
-fn get(uri: &str) -> Request<Body> {
-    Request::builder().uri(uri).body(Body::empty()).unwrap()
-}
-
-fn json_req(method: &str, uri: &str, body: serde_json::Value) -> Request<Body> {
-    Request::builder().method(method).uri(uri).header("content-type", "application/json").body(Body::from(body.to_string())).unwrap()
-}
-
-fn multipart(file_name: &str, bytes: &[u8]) -> Request<Body> {
-    let boundary = "raybeatboundary7MA4YWxkTrZu0gW";
-    let mut body = Vec::new();
-    body.extend_from_slice(format!("--{boundary}\r\nContent-Disposition: form-data; name=\"file\"; filename=\"{file_name}\"\r\nContent-Type: application/octet-stream\r\n\r\n").as_bytes());
-    body.extend_from_slice(bytes);
-    body.extend_from_slice(format!("\r\n--{boundary}--\r\n").as_bytes());
-    Request::builder()
-        .method("POST")
-        .uri("/api/songs")
-        .header("content-type", format!("multipart/form-data; boundary={boundary}"))
-        .body(Body::from(body))
-        .unwrap()
-}
-
-fn json(body: &[u8]) -> serde_json::Value {
-    serde_json::from_slice(body).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(body)))
-}
 
 #[tokio::test]
 async fn openapi_documents_every_route() {
@@ -101,7 +66,9 @@ async fn upload_is_decoded_analysed_listed_and_deletable() {
     assert_eq!(info["status"], "ready");
     assert!((info["duration_s"].as_f64().unwrap() - 3.0).abs() < 0.01);
 
-    let stored = t.state.library.path(&id).unwrap();
+    let (stored, mime) = t.state.library.audio_file(&id).unwrap();
+    assert_eq!(mime, Some("audio/wav"));
+    assert_eq!(stored.file_name().unwrap(), "my-song-live.wav", "stored under the id and the detected container");
     assert!(stored.is_file());
     let (status, _, _) = call(&t.state, Request::builder().method("DELETE").uri(format!("/api/songs/{id}")).body(Body::empty()).unwrap()).await;
     assert_eq!(status, StatusCode::NO_CONTENT);

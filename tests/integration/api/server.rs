@@ -160,3 +160,56 @@ async fn live_pcm_is_analysed_online() {
     send(&mut ws, json!({"type": "live_start", "sample_rate": 5})).await;
     assert_eq!(next_of(&mut ws, "error", Duration::from_secs(5)).await["code"], "bad_sample_rate");
 }
+
+/// Frames received in `window` (other messages skipped).
+async fn frames_within(ws: &mut Ws, window: Duration) -> usize {
+    let deadline = Instant::now() + window;
+    let mut n = 0;
+    while let Ok(Some(Ok(m))) = tokio::time::timeout(deadline.saturating_duration_since(Instant::now()), ws.next()).await {
+        if let Message::Text(t) = m {
+            if serde_json::from_str::<Value>(t.as_str()).is_ok_and(|v| v["type"] == "frame") {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_paused_or_idle_session_sends_one_frame_per_change_not_sixty_a_second() {
+    let (t, url) = start().await;
+    common::wait_ready(&t.state, "demo", Duration::from_secs(120)).await;
+    let mut idle = connect(&url).await;
+    assert_eq!(frames_within(&mut idle, Duration::from_millis(700)).await, 0, "no song: no frames");
+    let mut ws = connect(&url).await;
+    send(&mut ws, json!({"type": "play", "song": "demo", "position": 5.0})).await;
+    next_of(&mut ws, "frame", Duration::from_secs(5)).await;
+    send(&mut ws, json!({"type": "pause"})).await;
+    tokio::time::sleep(Duration::from_millis(100)).await;
+    let _ = frames_within(&mut ws, Duration::from_millis(100)).await; // frames in flight at the pause
+    assert_eq!(frames_within(&mut ws, Duration::from_secs(1)).await, 0, "paused: the server computes nothing");
+    send(&mut ws, json!({"type": "seek", "t": 30.0})).await;
+    let f = next_of(&mut ws, "frame", Duration::from_secs(2)).await;
+    assert!((30.0..30.2).contains(&f["frame"]["time"].as_f64().unwrap()), "a seek while paused shows its frame: {}", f["frame"]["time"]);
+    assert!(!f["playing"].as_bool().unwrap());
+    assert_eq!(frames_within(&mut ws, Duration::from_millis(500)).await, 0, "one frame per change");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_message_over_the_limit_gets_close_1009_with_a_reason() {
+    let (_t, url) = start().await;
+    let mut ws = connect(&url).await;
+    next_of(&mut ws, "hello", Duration::from_secs(5)).await;
+    let _ = ws.send(Message::Binary(vec![0u8; 3 << 20].into())).await;
+    let deadline = Instant::now() + Duration::from_secs(5);
+    let frame = loop {
+        match tokio::time::timeout(deadline.saturating_duration_since(Instant::now()), ws.next()).await {
+            Ok(Some(Ok(Message::Close(f)))) => break f,
+            Ok(Some(Ok(_))) => continue,
+            other => panic!("no close frame: {other:?}"),
+        }
+    };
+    let frame = frame.expect("a close frame with a code");
+    assert_eq!(u16::from(frame.code), 1009);
+    assert!(frame.reason.contains("2 MB"), "{}", frame.reason);
+}

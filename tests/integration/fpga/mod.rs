@@ -1,6 +1,7 @@
 mod cli;
 mod model;
 mod reference;
+mod service;
 mod unavailable;
 mod vectors;
 mod ws;

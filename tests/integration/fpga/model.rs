@@ -70,7 +70,7 @@ fn the_same_harness_renders_frames_of_different_sizes_back_to_back() {
 
 #[tokio::test]
 async fn a_killed_model_is_restarted_by_the_service() {
-    let svc = FpgaService::with_model(default_cache_dir(), 4, true);
+    let svc = std::sync::Arc::new(FpgaService::with_model(default_cache_dir(), 4, true));
     let regs = Registers::source_camera(FpgaScene::Box, 24, 18);
     let first = svc.render("box", &regs).await.unwrap();
     assert!(svc.kill_model("box").unwrap());
@@ -90,7 +90,7 @@ async fn a_killed_model_is_restarted_by_the_service() {
 
 #[tokio::test]
 async fn bad_scene_and_bad_size_are_bad_input() {
-    let svc = FpgaService::with_model(default_cache_dir(), 4, true);
+    let svc = std::sync::Arc::new(FpgaService::with_model(default_cache_dir(), 4, true));
     let regs = Registers::source_camera(FpgaScene::Box, 24, 18);
     assert!(svc.render("teapot", &regs).await.unwrap_err().is_bad_input());
     let mut big = regs.clone();

@@ -13,7 +13,7 @@ async fn missing_verilator_is_a_clear_unavailable_error() {
         return;
     }
     let cache = tempfile::tempdir().unwrap();
-    let svc = FpgaService::with_model(cache.path(), 4, true);
+    let svc = std::sync::Arc::new(FpgaService::with_model(cache.path(), 4, true));
     let regs = Registers::source_camera(FpgaScene::Box, 16, 12);
     for _ in 0..2 {
         match svc.render("box", &regs).await {

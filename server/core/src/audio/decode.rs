@@ -89,44 +89,243 @@ pub fn validate_format(what: &str, sample_rate: u32, channels: u16) -> Result<()
     Ok(())
 }
 
-/// Decodes a file; the extension is only a hint, the content decides.
+/// Caps on what one decode may produce, checked against the container's header before any
+/// sample is decoded and again while decoding (a header may lie or say nothing), so a small
+/// file that expands to hours of audio is refused before the memory is taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DecodeLimits {
+    /// Longest song accepted (seconds).
+    pub max_duration_s: f64,
+    /// Most bytes of decoded interleaved f32 samples.
+    pub max_decoded_bytes: u64,
+}
+
+impl DecodeLimits {
+    /// No limit (the command line: a user's own file on their own machine).
+    pub const NONE: DecodeLimits = DecodeLimits { max_duration_s: f64::INFINITY, max_decoded_bytes: u64::MAX };
+
+    /// The server's defaults: two hours, and the decoded size of two hours of 48 kHz stereo
+    /// (2.76 GB; more channels or a higher rate reach this before the duration cap).
+    pub fn server_default() -> DecodeLimits {
+        DecodeLimits::with_duration(7200.0)
+    }
+
+    /// `max_duration_s`, with the decoded-size cap that duration implies at 48 kHz stereo.
+    pub fn with_duration(max_duration_s: f64) -> DecodeLimits {
+        DecodeLimits { max_duration_s, max_decoded_bytes: (max_duration_s * 48_000.0 * 2.0 * 4.0) as u64 }
+    }
+
+    /// Err(OverLimit) when `frames` sample frames of `channels` at `rate` exceed a cap;
+    /// `stated` says whether the figure comes from the header or from decoding.
+    fn check(&self, what: &str, frames: u64, rate: u32, channels: u16, stated: &str) -> Result<()> {
+        let seconds = frames as f64 / rate.max(1) as f64;
+        if seconds > self.max_duration_s {
+            return Err(Error::OverLimit {
+                what: what.into(),
+                reason: format!("{stated} {} long; the limit is {} (setting --max-song-minutes)", clock(seconds), clock(self.max_duration_s)),
+                code: "too_long",
+            });
+        }
+        let bytes = frames.saturating_mul(channels as u64).saturating_mul(4);
+        if bytes > self.max_decoded_bytes {
+            return Err(Error::OverLimit {
+                what: what.into(),
+                reason: format!(
+                    "{stated} {} MB of decoded samples ({channels} channels at {rate} Hz); the limit is {} MB (setting --max-decoded-mb)",
+                    bytes / 1_000_000,
+                    self.max_decoded_bytes / 1_000_000
+                ),
+                code: "too_large",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// `h:mm:ss` for limits and durations in messages.
+fn clock(seconds: f64) -> String {
+    let s = seconds.max(0.0).round() as u64;
+    format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+}
+
+/// The container a file turned out to be (by its content, not its name): the extension the
+/// server stores it under and the only media type it serves it as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Container {
+    Wav,
+    Flac,
+    Mp3,
+    Ogg,
+    Aiff,
+    Caf,
+    Mp4,
+    Matroska,
+    Aac,
+}
+
+impl Container {
+    /// Every container, for the start-up scan (each is found again under its extension).
+    pub const ALL: [Container; 9] =
+        [Container::Wav, Container::Flac, Container::Mp3, Container::Ogg, Container::Aiff, Container::Caf, Container::Mp4, Container::Matroska, Container::Aac];
+
+    fn from_short_name(name: &str) -> Option<Container> {
+        Some(match name {
+            "wave" => Container::Wav,
+            "flac" => Container::Flac,
+            "mp1" | "mp2" | "mp3" => Container::Mp3,
+            "ogg" => Container::Ogg,
+            "aiff" => Container::Aiff,
+            "caf" => Container::Caf,
+            "isomp4" => Container::Mp4,
+            "matroska" | "mkv" => Container::Matroska,
+            "aac" => Container::Aac,
+            _ => return None,
+        })
+    }
+
+    /// The extension uploads of this container are stored under.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Container::Wav => "wav",
+            Container::Flac => "flac",
+            Container::Mp3 => "mp3",
+            Container::Ogg => "ogg",
+            Container::Aiff => "aiff",
+            Container::Caf => "caf",
+            Container::Mp4 => "m4a",
+            Container::Matroska => "mka",
+            Container::Aac => "aac",
+        }
+    }
+
+    /// Other extensions a library folder may use for this container.
+    pub fn aliases(self) -> &'static [&'static str] {
+        match self {
+            Container::Ogg => &["oga", "opus"],
+            Container::Aiff => &["aif"],
+            Container::Mp4 => &["mp4"],
+            Container::Matroska => &["webm"],
+            _ => &[],
+        }
+    }
+
+    /// The media type the audio route serves it as (always `audio/*`).
+    pub fn mime(self) -> &'static str {
+        match self {
+            Container::Wav => "audio/wav",
+            Container::Flac => "audio/flac",
+            Container::Mp3 => "audio/mpeg",
+            Container::Ogg => "audio/ogg",
+            Container::Aiff => "audio/aiff",
+            Container::Caf => "audio/x-caf",
+            Container::Mp4 => "audio/mp4",
+            Container::Matroska => "audio/webm",
+            Container::Aac => "audio/aac",
+        }
+    }
+
+    /// The container a file name's extension claims (library files before they are decoded).
+    pub fn from_extension(ext: &str) -> Option<Container> {
+        let ext = ext.to_ascii_lowercase();
+        Container::ALL.into_iter().find(|c| c.extension() == ext || c.aliases().contains(&ext.as_str()))
+    }
+}
+
+/// Decoded audio and the container it came in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decoded {
+    pub audio: DecodedAudio,
+    pub container: Container,
+}
+
+/// Decodes a file; the extension is only a hint, the content decides. No limits (the
+/// command line); the server uses [`decode_file_limited`].
 pub fn decode_file(path: &Path) -> Result<DecodedAudio> {
+    decode_file_limited(path, &DecodeLimits::NONE).map(|d| d.audio)
+}
+
+/// Decodes a file, streaming it from disk (never read whole into memory), within `limits`.
+pub fn decode_file_limited(path: &Path, limits: &DecodeLimits) -> Result<Decoded> {
     let what = path.display().to_string();
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
+    let file = match std::fs::File::open(path) {
+        Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             return Err(Error::bad_input(what, "file not found"));
         }
-        Err(e) if path.is_dir() => return Err(Error::bad_input(what, format!("is a directory ({e})"))),
         Err(e) => return Err(Error::user_file(path, e)),
     };
+    let meta = file.metadata().map_err(|e| Error::user_file(path, e))?;
+    if meta.is_dir() {
+        return Err(Error::bad_input(what, "is a directory"));
+    }
+    if meta.len() == 0 {
+        return Err(Error::bad_input(what, "file is empty"));
+    }
     let ext = path.extension().and_then(|e| e.to_str());
-    decode_named(bytes, ext, &what)
+    decode_source(Box::new(file), ext, &what, limits, None).map(|(d, _)| d)
+}
+
+/// What [`probe_file`] learns without decoding the whole file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Probe {
+    pub container: Container,
+    pub sample_rate: u32,
+    pub channels: u16,
+    /// From the header, when it states the length.
+    pub duration_s: Option<f64>,
+}
+
+/// Packets [`probe_file`] decodes to be sure the content is audio it can decode.
+const PROBE_PACKETS: usize = 16;
+
+/// Checks a file the way an upload is checked before it is accepted: the container and
+/// codec are recognised, the header's length is within `limits`, and the first packets
+/// decode. Cheap (a few packets), so the request can answer at once and the whole decode
+/// waits for an analysis worker.
+pub fn probe_file(path: &Path, limits: &DecodeLimits) -> Result<Probe> {
+    let what = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|e| Error::user_file(path, e))?;
+    let ext = path.extension().and_then(|e| e.to_str());
+    let (d, stated) = decode_source(Box::new(file), ext, &what, limits, Some(PROBE_PACKETS))?;
+    let rate = d.audio.sample_rate;
+    Ok(Probe { container: d.container, sample_rate: rate, channels: d.audio.channels, duration_s: stated.map(|n| n as f64 / rate as f64) })
 }
 
 /// Decodes bytes from an upload; `name_hint` (a file name or extension) only helps the probe.
 pub fn decode_bytes(bytes: Vec<u8>, name_hint: Option<&str>) -> Result<DecodedAudio> {
     let what = name_hint.unwrap_or("uploaded audio").to_string();
-    let ext = name_hint.and_then(|n| Path::new(n).extension().and_then(|e| e.to_str()).or(Some(n)));
-    decode_named(bytes, ext, &what)
-}
-
-fn decode_named(bytes: Vec<u8>, ext: Option<&str>, what: &str) -> Result<DecodedAudio> {
     if bytes.is_empty() {
         return Err(Error::bad_input(what, "file is empty"));
     }
+    let ext = name_hint.and_then(|n| Path::new(n).extension().and_then(|e| e.to_str()).or(Some(n)));
+    decode_source(Box::new(std::io::Cursor::new(bytes)), ext, &what, &DecodeLimits::NONE, None).map(|(d, _)| d.audio)
+}
+
+/// Decodes `source` within `limits`, all of it or (with `max_packets`) its first packets;
+/// also returns the length in sample frames the header states, if it does.
+fn decode_source(
+    source: Box<dyn symphonia::core::io::MediaSource>,
+    ext: Option<&str>,
+    what: &str,
+    limits: &DecodeLimits,
+    max_packets: Option<usize>,
+) -> Result<(Decoded, Option<u64>)> {
     let mut hint = Hint::new();
     if let Some(e) = ext {
         hint.with_extension(e);
     }
-    let mss = MediaSourceStream::new(Box::new(std::io::Cursor::new(bytes)), Default::default());
+    let mss = MediaSourceStream::new(source, Default::default());
     let mut format = symphonia::default::get_probe()
         .probe(&hint, mss, FormatOptions::default(), MetadataOptions::default())
         .map_err(|e| Error::bad_input(what, format!("not a recognised audio file ({})", describe(&e))))?;
+    let short_name = format.format_info().short_name;
+    let container = Container::from_short_name(short_name)
+        .ok_or_else(|| Error::bad_input(what, format!("the {short_name} container is not supported")))?;
     let track = format
         .default_track(TrackType::Audio)
         .ok_or_else(|| Error::bad_input(what, "contains no audio track"))?;
     let track_id = track.id;
+    let stated_frames = track.num_frames;
     let params = track
         .codec_params
         .as_ref()
@@ -137,13 +336,22 @@ fn decode_named(bytes: Vec<u8>, ext: Option<&str>, what: &str) -> Result<Decoded
         .make_audio_decoder(&params, &AudioDecoderOptions::default())
         .map_err(|e| Error::bad_input(what, format!("unsupported codec ({})", describe(&e))))?;
 
-    let mut out: Vec<f32> = Vec::new();
-    let mut scratch: Vec<f32> = Vec::new();
     let mut rate = params.sample_rate.unwrap_or(0);
     let mut channels = params.channels.as_ref().map(|c| c.count() as u16).unwrap_or(0);
+    let mut out: Vec<f32> = Vec::new();
+    // The header's length is checked before decoding and, when it fits, reserved at once
+    // (growing by doubling would briefly hold 1.5x the audio). A header that understates
+    // is caught by the same check on the decoded count below.
+    if let (Some(n), true) = (stated_frames, rate > 0 && channels > 0) {
+        limits.check(what, n, rate, channels, "the header says it is")?;
+        if max_packets.is_none() {
+            out.reserve_exact((n as usize).saturating_mul(channels as usize));
+        }
+    }
+    let mut scratch: Vec<f32> = Vec::new();
     let mut decode_errors = 0usize;
     let mut packets_ok = 0usize;
-    loop {
+    while max_packets.is_none_or(|m| packets_ok < m) {
         let packet = match format.next_packet() {
             Ok(Some(p)) => p,
             Ok(None) => break,
@@ -172,6 +380,8 @@ fn decode_named(bytes: Vec<u8>, ext: Option<&str>, what: &str) -> Result<Decoded
                     return Err(Error::bad_input(what, format!("{ch} channels (supported: 1-{MAX_CHANNELS})")));
                 }
                 buf.copy_to_vec_interleaved(&mut scratch);
+                let frames_after = (out.len() + scratch.len()) as u64 / ch as u64;
+                limits.check(what, frames_after, rate, ch, "decoding found it at least")?;
                 out.extend_from_slice(&scratch);
                 packets_ok += 1;
             }
@@ -192,9 +402,10 @@ fn decode_named(bytes: Vec<u8>, ext: Option<&str>, what: &str) -> Result<Decoded
             *s = 0.0;
         }
     }
+    out.shrink_to_fit();
     let audio = DecodedAudio { sample_rate: rate, channels, interleaved: out };
     audio.validate(what)?;
-    Ok(audio)
+    Ok((Decoded { audio, container }, stated_frames))
 }
 
 fn describe(e: &SymError) -> String {
