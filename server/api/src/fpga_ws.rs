@@ -56,9 +56,49 @@ fn error_json(e: &Error) -> String {
     v.to_string()
 }
 
+/// Aborts a task when dropped (the pinger ends with its socket).
+struct AbortOnDrop(tokio::task::JoinHandle<()>);
+
+impl Drop for AbortOnDrop {
+    fn drop(&mut self) {
+        self.0.abort();
+    }
+}
+
+type Sink = futures_util::stream::SplitSink<WebSocket, Message>;
+
+/// The socket's send half, shared with the pinger.
+struct OwnedSink(Arc<tokio::sync::Mutex<Sink>>);
+
+impl OwnedSink {
+    async fn send(&mut self, m: Message) -> Result<(), axum::Error> {
+        self.0.lock().await.send(m).await
+    }
+    async fn close(&mut self) -> Result<(), axum::Error> {
+        self.0.lock().await.close().await
+    }
+}
+
 /// Serve one client until it leaves.
 pub async fn serve_socket(socket: WebSocket, scene: String, mut frames: watch::Receiver<Arc<ParamFrame>>, service: Arc<FpgaService>) {
-    let (mut tx, mut rx) = socket.split();
+    let (tx, mut rx) = socket.split();
+    // Shared with the pinger: a first frame can wait minutes for its model to build, and
+    // a socket on which nothing moves for the idle timeout is closed (net.rs).
+    let tx = Arc::new(tokio::sync::Mutex::new(tx));
+    let pinger = {
+        let tx = tx.clone();
+        tokio::spawn(async move {
+            let mut every = tokio::time::interval_at(tokio::time::Instant::now() + super::ws::PING_EVERY, super::ws::PING_EVERY);
+            loop {
+                every.tick().await;
+                if tx.lock().await.send(Message::Ping(Default::default())).await.is_err() {
+                    return;
+                }
+            }
+        })
+    };
+    let _stop_pinger = AbortOnDrop(pinger);
+    let mut tx = OwnedSink(tx);
     // receive side: only watches for the client leaving
     let mut gone = tokio::spawn(async move {
         while let Some(Ok(msg)) = rx.next().await {

@@ -71,6 +71,9 @@ pub struct FpgaService {
     running: AtomicUsize,
 }
 
+/// At the process cap, a model unused for this long is stopped to make room for another scene.
+pub const SWITCH_IDLE: Duration = Duration::from_secs(3);
+
 /// Model processes a server runs at once by default: one per core beyond the first.
 pub fn default_max_processes() -> usize {
     std::thread::available_parallelism().map(|n| n.get().saturating_sub(1)).unwrap_or(1).max(1)
@@ -135,21 +138,23 @@ impl FpgaService {
                 return Err(Error::Unavailable("the client left".into()));
             }
             let cap = me.max_processes;
-            let busy = || Error::Busy(format!("all {cap} FPGA model processes are in use (other scenes are being watched); try again in a few seconds"));
-            if model.harness.is_none() && me.running.load(Ordering::Acquire) >= cap {
-                return Err(busy()); // before building: a build for a client that cannot run it is waste
-            }
             if model.harness.is_none() {
-                let exe = {
-                    let _one_build = me.build_lock.lock().map_err(|_| Self::lock_err())?;
-                    check_verilator()?;
-                    build_unless(spec, &me.cache_dir, &|| count.load(Ordering::Relaxed) == 0)?
-                };
-                // Reserve a process slot, or tell the client to come back.
-                if me.running.fetch_update(Ordering::AcqRel, Ordering::Acquire, |n| (n < cap).then_some(n + 1)).is_err() {
-                    return Err(busy());
+                // Reserve a process slot before building (a build for a client that cannot
+                // run it is waste). At the cap, a model nobody has rendered with for a few
+                // seconds (a scene the page switched away from) makes room.
+                let reserve = || me.running.fetch_update(Ordering::AcqRel, Ordering::Acquire, |n| (n < cap).then_some(n + 1)).is_ok();
+                if !reserve() && (me.reap_idle(SWITCH_IDLE) == 0 || !reserve()) {
+                    return Err(Error::Busy(format!("all {cap} FPGA model processes are in use (other scenes are being watched); try again in a few seconds")));
                 }
-                match Harness::spawn(&exe) {
+                let started = (|| {
+                    let exe = {
+                        let _one_build = me.build_lock.lock().map_err(|_| Self::lock_err())?;
+                        check_verilator()?;
+                        build_unless(spec, &me.cache_dir, &|| count.load(Ordering::Relaxed) == 0)?
+                    };
+                    Harness::spawn(&exe)
+                })();
+                match started {
                     Ok(h) => model.harness = Some(h),
                     Err(e) => {
                         me.running.fetch_sub(1, Ordering::AcqRel);

@@ -29,10 +29,15 @@ async fn over_the_process_cap_a_client_hears_busy_and_idle_models_are_stopped() 
     let regs = Registers::source_camera(FpgaScene::Box, 16, 12);
     svc.render("box", &regs).await.unwrap();
     assert_eq!(svc.processes(), 1);
+    let crosses = Registers::source_camera(FpgaScene::parse("crosses").unwrap(), 16, 12);
     let t0 = Instant::now();
-    let e = svc.render("lattice", &Registers::source_camera(FpgaScene::parse("lattice").unwrap(), 16, 12)).await.unwrap_err();
+    let e = svc.render("crosses", &crosses).await.unwrap_err();
     assert!(matches!(e, Error::Busy(_)), "{e}");
     assert!(t0.elapsed() < Duration::from_secs(2), "busy at once, no build started: {:?}", t0.elapsed());
+    // the page switched scenes: once box has been unused for SWITCH_IDLE it makes room
+    tokio::time::sleep(raybeat_fpga::service::SWITCH_IDLE + Duration::from_millis(200)).await;
+    svc.render("crosses", &crosses).await.expect("the idle box model made room");
+    assert_eq!(svc.processes(), 1);
     assert_eq!(svc.reap_idle(Duration::from_secs(3600)), 0, "a model used just now stays");
     assert_eq!(svc.reap_idle(Duration::ZERO), 1);
     assert_eq!(svc.processes(), 0);
