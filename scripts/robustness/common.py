@@ -636,17 +636,24 @@ def raw_ws_open(port: int, origin: str | None = None, timeout: float = 10.0, pat
     """A WebSocket handshake on a raw socket; (socket, status). The socket is then left alone."""
     s = socket.create_connection(("127.0.0.1", port), timeout=timeout)
     s.sendall(ws_handshake_bytes(port, path, origin))
+    status, _ = read_handshake(s)
+    return s, status
+
+
+def read_handshake(s: socket.socket) -> tuple[int | None, bytes]:
+    """Reads an HTTP answer's head from `s`: (status, the bytes that came after the head)."""
     buf = b""
     while b"\r\n\r\n" not in buf:
         d = s.recv(4096)
         if not d:
             break
         buf += d
+    head, _, rest = buf.partition(b"\r\n\r\n")
     try:
-        status = int(buf.split(b" ", 2)[1])
+        status = int(head.split(b" ", 2)[1])
     except (IndexError, ValueError):
         status = None
-    return s, status
+    return status, rest
 
 
 # --------------------------------------------------------------------------- the report

@@ -15,7 +15,7 @@ import socket
 import struct
 import time
 
-from common import MainStream, ProcMonitor, Report, Server, arg_parser, http_raw, log, run_main, ws_frame, ws_handshake_bytes
+from common import MainStream, ProcMonitor, Report, Server, arg_parser, http_raw, log, read_handshake, run_main, ws_frame, ws_handshake_bytes
 
 
 def json_error(r) -> tuple[bool, str]:
@@ -33,14 +33,7 @@ def big_ws_message(port: int, size: int, timeout: float = 20.0) -> dict:
     out = {"close_code": None, "close_reason": None, "reset": False, "eof": False, "handshake": None}
     s = socket.create_connection(("127.0.0.1", port), timeout=5)
     s.sendall(ws_handshake_bytes(port, origin=f"http://127.0.0.1:{port}"))
-    buf = b""
-    while b"\r\n\r\n" not in buf:
-        d = s.recv(4096)
-        if not d:
-            break
-        buf += d
-    head, _, rest = buf.partition(b"\r\n\r\n")
-    out["handshake"] = int(head.split(b" ", 2)[1]) if head else None
+    out["handshake"], rest = read_handshake(s)
     if out["handshake"] != 101:
         s.close()
         return out

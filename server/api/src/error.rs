@@ -66,4 +66,14 @@ impl From<raybeat_core::Error> for ApiError {
     }
 }
 
+/// At most this much of a client's text is echoed in an error (a name can be megabytes).
+pub fn clip(s: &str) -> String {
+    const MAX: usize = 80;
+    if s.len() <= MAX {
+        return s.to_string();
+    }
+    let cut = (0..=MAX).rev().find(|&i| s.is_char_boundary(i)).unwrap_or(0);
+    format!("{}… ({} bytes)", &s[..cut], s.len())
+}
+
 pub type ApiResult<T> = Result<T, ApiError>;

@@ -12,8 +12,7 @@ pub struct JsonBody<T>(pub T);
 impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for JsonBody<T> {
     type Rejection = ApiError;
 
-    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        let _ = state;
+    async fn from_request(req: Request, _state: &S) -> Result<Self, Self::Rejection> {
         let limit = super::params::MAX_BODY_BYTES;
         let bytes = axum::body::to_bytes(req.into_body(), limit).await.map_err(|e| {
             // to_bytes reports the limit as a LengthLimitError somewhere in the error's sources

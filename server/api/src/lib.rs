@@ -42,8 +42,6 @@ pub struct ServerConfig {
     /// The built page (`npm run build` writes `web/dist`).
     pub web_dir: PathBuf,
     pub max_upload_bytes: usize,
-    /// Largest accepted parameter body (PUT/PATCH /api/params), bytes.
-    pub max_params_bytes: usize,
     /// Caps on every decoded song (duration, decoded size).
     pub limits: raybeat_core::audio::decode::DecodeLimits,
     /// Analysis worker threads.
@@ -67,7 +65,6 @@ impl ServerConfig {
             data_dir,
             web_dir: PathBuf::from("web/dist"),
             max_upload_bytes: 200 * 1024 * 1024,
-            max_params_bytes: params::MAX_BODY_BYTES,
             limits: raybeat_core::audio::decode::DecodeLimits::server_default(),
             analysis_workers: library::default_workers(),
             access: security::Access::for_addr(addr, None),

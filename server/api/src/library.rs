@@ -121,6 +121,16 @@ pub struct ProgressEvent {
     pub status: &'static str,
 }
 
+/// What is known of a song's format when it is added (all of it for the demo, the probe's
+/// findings for an upload, the extension's container for a library file).
+#[derive(Default)]
+struct Format {
+    container: Option<Container>,
+    sample_rate: Option<u32>,
+    channels: Option<u16>,
+    duration_s: Option<f64>,
+}
+
 /// Work for an analysis worker.
 enum Job {
     /// Decode the song's file, then analyse it.
@@ -258,24 +268,40 @@ impl Library {
         let _ = self.jobs.lock().unwrap().send(job);
     }
 
-    /// Inserts a song under a fresh id derived from `title`, all under one lock (two songs
+    /// Inserts a song under a fresh id derived from `id_base`, all under one lock (two songs
     /// of the same name can never get the same id); `place` runs under that lock with the
     /// id and returns the song's path (an upload renames its file there).
-    fn insert_new(&self, id_base: &str, title: &str, kind: SongKind, container: Option<Container>, place: impl FnOnce(&str) -> std::io::Result<PathBuf>) -> std::io::Result<(String, SongInfo)> {
+    fn insert_new(
+        &self,
+        id_base: &str,
+        title: &str,
+        kind: SongKind,
+        format: Format,
+        place: impl FnOnce(&str) -> std::io::Result<PathBuf>,
+    ) -> std::io::Result<(String, PathBuf, SongInfo)> {
         let mut songs = self.songs.write().unwrap();
         let id = unique_id_in(&songs, id_base);
         let path = place(&id)?;
-        let song = Song { id: id.clone(), title: title.to_string(), kind, path, container, status: SongStatus::Analyzing(0.0), duration_s: None, sample_rate: None, channels: None };
+        let song = Song {
+            id: id.clone(),
+            title: title.to_string(),
+            kind,
+            path: path.clone(),
+            container: format.container,
+            status: SongStatus::Analyzing(0.0),
+            duration_s: format.duration_s,
+            sample_rate: format.sample_rate,
+            channels: format.channels,
+        };
         let info = song.info();
         songs.insert(id.clone(), song);
-        Ok((id, info))
+        Ok((id, path, info))
     }
 
     /// Adds a decoded song (the demo) and queues its analysis. Returns its info.
     pub fn add_decoded(&self, id_base: &str, title: &str, kind: SongKind, path: PathBuf, audio: DecodedAudio) -> SongInfo {
-        let (id, mut info) = self.insert_new(id_base, title, kind, Some(Container::Wav), |_| Ok(path)).expect("nothing to fail");
-        self.set_format(&id, audio.sample_rate, audio.channels, Some(audio.duration_s()));
-        info.duration_s = Some(audio.duration_s());
+        let format = Format { container: Some(Container::Wav), sample_rate: Some(audio.sample_rate), channels: Some(audio.channels), duration_s: Some(audio.duration_s()) };
+        let (id, _, info) = self.insert_new(id_base, title, kind, format, |_| Ok(path)).expect("nothing to fail");
         self.queue(Job::Decoded { id, audio });
         info
     }
@@ -286,14 +312,12 @@ impl Library {
     pub fn add_upload(&self, title: &str, probe: &Probe, incoming: &Path) -> std::io::Result<SongInfo> {
         let dir = self.uploads_dir.clone();
         let ext = probe.container.extension();
-        let (id, mut info) = self.insert_new(title, title, SongKind::Upload, Some(probe.container), |id| {
+        let format = Format { container: Some(probe.container), sample_rate: Some(probe.sample_rate), channels: Some(probe.channels), duration_s: probe.duration_s };
+        let (id, path, info) = self.insert_new(title, title, SongKind::Upload, format, |id| {
             let path = dir.join(format!("{id}.{ext}"));
             std::fs::rename(incoming, &path)?;
             Ok(path)
         })?;
-        self.set_format(&id, probe.sample_rate, probe.channels, probe.duration_s);
-        (info.sample_rate, info.channels, info.duration_s) = (Some(probe.sample_rate), Some(probe.channels), probe.duration_s);
-        let path = self.songs.read().unwrap().get(&id).map(|s| s.path.clone()).expect("just added");
         self.queue(Job::File { id, path });
         Ok(info)
     }
@@ -301,17 +325,9 @@ impl Library {
     /// Adds a file whose decoding waits for a worker (library scans at start-up).
     pub fn add_file(&self, title: &str, kind: SongKind, path: PathBuf) {
         let container = path.extension().and_then(|e| e.to_str()).and_then(Container::from_extension);
-        let p = path.clone();
-        if let Ok((id, _)) = self.insert_new(title, title, kind, container, |_| Ok(p)) {
+        let format = Format { container, ..Format::default() };
+        if let Ok((id, path, _)) = self.insert_new(title, title, kind, format, |_| Ok(path)) {
             self.queue(Job::File { id, path });
-        }
-    }
-
-    fn set_format(&self, id: &str, rate: u32, channels: u16, duration_s: Option<f64>) {
-        if let Some(s) = self.songs.write().unwrap().get_mut(id) {
-            s.sample_rate = Some(rate);
-            s.channels = Some(channels);
-            s.duration_s = duration_s.or(s.duration_s);
         }
     }
 
@@ -350,8 +366,10 @@ impl Library {
                     Ok(d) => {
                         if let Some(s) = self.songs.write().unwrap().get_mut(&id) {
                             s.container = Some(d.container);
+                            s.sample_rate = Some(d.audio.sample_rate);
+                            s.channels = Some(d.audio.channels);
+                            s.duration_s = Some(d.audio.duration_s());
                         }
-                        self.set_format(&id, d.audio.sample_rate, d.audio.channels, Some(d.audio.duration_s()));
                         (id, d.audio)
                     }
                     Err(e) => return self.set_status(&id, SongStatus::Failed(e.to_string())),

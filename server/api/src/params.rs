@@ -175,11 +175,11 @@ impl ParamsStore {
 fn scene_def(name: &str, field: &str) -> ApiResult<&'static scene::SceneDef> {
     scene::catalog()
         .get(name)
-        .ok_or_else(|| ApiError::invalid(field, format!("unknown scene '{}' (GET /api/scenes lists them)", super::songs::clip(name))))
+        .ok_or_else(|| ApiError::invalid(field, format!("unknown scene '{}' (GET /api/scenes lists them)", super::error::clip(name))))
 }
 
 fn check_override(def: &scene::SceneDef, name: &str, v: f32) -> ApiResult<()> {
-    let field = format!("overrides.{}", super::songs::clip(name));
+    let field = format!("overrides.{}", super::error::clip(name));
     let p = def
         .params
         .iter()

@@ -158,14 +158,14 @@ pub async fn guard(State(st): State<AppState>, mut req: Request, next: Next) -> 
     // A browser always sends Host; a request without one is not a rebinding page.
     if let Some(h) = &host {
         if !access.host_allowed(h) {
-            return refuse(api, StatusCode::FORBIDDEN, "forbidden_host", format!("this server does not answer to the host name '{}' (setting --allow-host)", super::songs::clip(h)));
+            return refuse(api, StatusCode::FORBIDDEN, "forbidden_host", format!("this server does not answer to the host name '{}' (setting --allow-host)", super::error::clip(h)));
         }
     }
     if changes_state(&req) {
         if let Some(origin) = req.headers().get(header::ORIGIN) {
             let origin = origin.to_str().unwrap_or("");
             if !access.origin_allowed(origin, host.as_deref()) {
-                return refuse(api, StatusCode::FORBIDDEN, "forbidden_origin", format!("requests from the origin '{}' may not change this server (setting --allow-origin)", super::songs::clip(origin)));
+                return refuse(api, StatusCode::FORBIDDEN, "forbidden_origin", format!("requests from the origin '{}' may not change this server (setting --allow-origin)", super::error::clip(origin)));
             }
         }
     }
@@ -177,7 +177,8 @@ pub async fn guard(State(st): State<AppState>, mut req: Request, next: Next) -> 
     }
     // A page opened with ?token= keeps it as a cookie and reloads without it in the address
     // bar (so it is not copied or sent as a referrer).
-    if let (Some(t), true, false, &Method::GET) = (&query_token, authorized && access.token.is_some(), api, req.method()) {
+    let page_with_token = access.token.is_some() && authorized && !api && req.method() == Method::GET;
+    if let (Some(t), true) = (&query_token, page_with_token) {
         let path = req.uri().path().to_string();
         let cookie = format!("{TOKEN_COOKIE}={t}; Path=/; HttpOnly; SameSite=Strict");
         let mut res = (StatusCode::SEE_OTHER, [(header::LOCATION, path)]).into_response();

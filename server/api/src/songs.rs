@@ -3,7 +3,7 @@
 //! HTTP Range (tower-http's ServeFile, only ever as the `audio/*` type of the detected
 //! container), delete.
 
-use super::error::{ApiError, ApiResult};
+use super::error::{clip, ApiError, ApiResult};
 use super::library::{incoming_path, valid_id, SongInfo, SongKind};
 use super::AppState;
 use axum::body::Body;
@@ -67,16 +67,6 @@ pub async fn delete_song(State(st): State<AppState>, Path(id): Path<String>) -> 
             Ok(StatusCode::NO_CONTENT)
         }
     }
-}
-
-/// At most this much of a client's text is echoed in an error (a name can be megabytes).
-pub fn clip(s: &str) -> String {
-    const MAX: usize = 80;
-    if s.len() <= MAX {
-        return s.to_string();
-    }
-    let cut = (0..=MAX).rev().find(|&i| s.is_char_boundary(i)).unwrap_or(0);
-    format!("{}… ({} bytes)", &s[..cut], s.len())
 }
 
 /// Removes a temporary upload file unless the upload was accepted (`keep`): a rejected

@@ -50,7 +50,8 @@ pub async fn ws_handler(ws: WebSocketUpgrade, State(st): State<AppState>, auth: 
 
 /// The bounded control queue of one session.
 struct Outbox {
-    tx: mpsc::UnboundedSender<Message>,
+    /// Each message with the bytes it counts for.
+    tx: mpsc::UnboundedSender<(Message, usize)>,
     queued: Arc<AtomicUsize>,
 }
 
@@ -61,7 +62,7 @@ impl Outbox {
             self.queued.fetch_sub(len, Ordering::AcqRel);
             return;
         }
-        if self.tx.send(msg).is_err() {
+        if self.tx.send((msg, len)).is_err() {
             self.queued.fetch_sub(len, Ordering::AcqRel);
         }
     }
@@ -247,7 +248,7 @@ impl Session {
 
 async fn session(socket: WebSocket, st: AppState, may_change: bool) {
     let (mut sink, mut stream) = socket.split();
-    let (ctl_tx, mut ctl_rx) = mpsc::unbounded_channel::<Message>();
+    let (ctl_tx, mut ctl_rx) = mpsc::unbounded_channel::<(Message, usize)>();
     let queued = Arc::new(AtomicUsize::new(0));
     let (frames, mut frames_rx) = watch::channel::<Option<Utf8Bytes>>(None);
 
@@ -256,10 +257,7 @@ async fn session(socket: WebSocket, st: AppState, may_change: bool) {
         loop {
             let (msg, queued_len) = tokio::select! {
                 biased;
-                m = ctl_rx.recv() => match m {
-                    Some(m) => { let n = message_len(&m); (m, n) }
-                    None => break,
-                },
+                m = ctl_rx.recv() => match m { Some(m) => m, None => break },
                 r = frames_rx.changed() => {
                     if r.is_err() { break; }
                     let text = frames_rx.borrow_and_update().clone();
@@ -344,12 +342,4 @@ async fn session(socket: WebSocket, st: AppState, may_change: bool) {
         }
     }
     sender.abort();
-}
-
-/// Bytes a queued control message counts for.
-fn message_len(m: &Message) -> usize {
-    match m {
-        Message::Text(t) => t.len(),
-        _ => 0,
-    }
 }
