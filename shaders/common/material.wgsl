@@ -20,3 +20,22 @@ fn material(albedo: vec3<f32>, reflectivity: f32, emission: vec3<f32>, specular:
 // finer than this; dropping carved detail only makes their distance smaller, so a coarser
 // field stays a conservative bound.
 var<private> g_detail: f32 = 0.0;
+
+// The mood's palette (Globals.grade, from frame.visual.palette): a colour keeps its
+// brightness and moves onto the gradient from the base hue to the accent hue. Where on the
+// gradient follows the scene's own hue (its red end at the base, its cyan end at the
+// accent), so the scene's colour pattern stays as a pattern in the palette's two hues.
+// Greys take some of the base hue too (a floor of 0.35 saturation before the multiplier):
+// a grey scene would otherwise ignore the mood. Strength 0 returns the colour untouched.
+fn grade_color(c: vec3<f32>) -> vec3<f32> {
+    let strength = globals.grade.w;
+    if (strength <= 0.0) {
+        return c;
+    }
+    let hsv = rgb_to_hsv(max(c, vec3<f32>(0.0)));
+    let along = 0.5 - 0.5 * cos(TAU * hsv.x);
+    let span = fract(globals.grade.y - globals.grade.x + 0.5) - 0.5;
+    let hue = fract(globals.grade.x + span * along);
+    let sat = clamp((0.35 + 0.65 * hsv.y) * globals.grade.z, 0.0, 1.0);
+    return mix(c, hsv_to_rgb(vec3<f32>(hue, sat, hsv.z)), strength);
+}

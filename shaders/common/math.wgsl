@@ -54,3 +54,31 @@ fn palette(t: f32, a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, d: vec3<f32>) -> ve
 fn luminance(c: vec3<f32>) -> f32 {
     return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
 }
+
+fn rgb_to_hsv(c: vec3<f32>) -> vec3<f32> {
+    let mx = max(c.r, max(c.g, c.b));
+    let mn = min(c.r, min(c.g, c.b));
+    let d = mx - mn;
+    var h = 0.0;
+    if (d > 1e-6) {
+        if (mx == c.r) {
+            h = fract((c.g - c.b) / (6.0 * d));
+        } else if (mx == c.g) {
+            h = (c.b - c.r) / (6.0 * d) + 1.0 / 3.0;
+        } else {
+            h = (c.r - c.g) / (6.0 * d) + 2.0 / 3.0;
+        }
+    }
+    var s = 0.0;
+    if (mx > 1e-6) {
+        s = d / mx;
+    }
+    return vec3<f32>(h, s, mx);
+}
+
+fn hsv_to_rgb(hsv: vec3<f32>) -> vec3<f32> {
+    let k = vec3<f32>(0.0, 2.0 / 3.0, 1.0 / 3.0);
+    let p = abs(fract(vec3<f32>(hsv.x) + k) * 6.0 - vec3<f32>(3.0));
+    let rgb = clamp(p - vec3<f32>(1.0), vec3<f32>(0.0), vec3<f32>(1.0));
+    return hsv.z * mix(vec3<f32>(1.0), rgb, hsv.y);
+}

@@ -21,7 +21,8 @@ struct Globals {
     fog: vec4<f32>,            // rgb fog colour, w density per world unit (0 = off)
     glow: vec4<f32>,           // rgb glow colour times strength, w glow width in pixel footprints
     post: vec4<f32>,           // x exposure, y bloom threshold, z bloom intensity, w tone map (0 ACES, 1 Reinhard)
-    channels: vec4<f32>,       // x,y,z R/G/B enable 0/1, w fog enable 0/1 (mood configuration)
+    grade: vec4<f32>,          // mood palette: x base hue, y accent hue (turns), z saturation, w strength (0 = off)
+    grade_post: vec4<f32>,     // x contrast about mid grey (1 = unchanged), yzw 0
     params: array<vec4<f32>, 4>,   // 16 scene parameters, catalog order, packed 4 per vec4
     bands: array<vec4<f32>, 16>,   // 64 spectrum bands, packed 4 per vec4
 }

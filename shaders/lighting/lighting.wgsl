@@ -84,17 +84,28 @@ fn shade_point(p: vec3<f32>, n: vec3<f32>, rd: vec3<f32>, m: Material, shadows: 
     return col + m.emission;
 }
 
+// The scene's material with the mood's palette applied to its colours.
+fn graded_material(p: vec3<f32>, n: vec3<f32>, fp: f32) -> Material {
+    var m = scene_material(p, n, fp);
+    m.albedo = grade_color(m.albedo);
+    m.emission = grade_color(m.emission);
+    return m;
+}
+
 fn apply_fog(col: vec3<f32>, t: f32) -> vec3<f32> {
-    if (globals.channels.w < 0.5 || globals.fog.w <= 0.0) {
+    if (globals.fog.w <= 0.0) {
         return col;
     }
     let f = 1.0 - exp(-globals.fog.w * t);
     return mix(col, globals.fog.rgb, f);
 }
 
-// Background seen by a ray that escaped: the scene's sky, fogged as if at the far plane.
+// Background seen by a ray that escaped: the scene's sky, graded and pulled half way to the
+// mood's fog colour (a bright grey sky would otherwise wash every mood out to a pastel),
+// fogged as if at the far plane.
 fn background(rd: vec3<f32>) -> vec3<f32> {
-    return apply_fog(scene_sky(rd), globals.march.z);
+    let sky = mix(grade_color(scene_sky(rd)), globals.fog.rgb, 0.5 * globals.grade.w);
+    return apply_fog(sky, globals.march.z);
 }
 
 // Radiance along a primary ray (rgb) and the primary hit distance (w, -1 for a miss).
@@ -117,7 +128,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     var n = calc_normal(p, 0.5 * fp);
     // The marcher stops on the threshold surface, h.d from the surface: step onto it.
     p = p - n * h.d;
-    var m = scene_material(p, n, fp);
+    var m = graded_material(p, n, fp);
     var col = apply_fog(shade_point(p, n, ray.dir, m, true), h.t);
 
     // Reflections: each bounce is blended in by the reflectivity of the surface it left.
@@ -142,7 +153,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
             let rfp = footprint(travelled);
             n = calc_normal(p, 0.5 * rfp);
             p = p - n * rh.d;
-            let rm = scene_material(p, n, rfp);
+            let rm = graded_material(p, n, rfp);
             rc = apply_fog(shade_point(p, n, rd, rm, false), travelled);
             acc = mix(acc, rc, throughput * weight);
             throughput = throughput * weight;

@@ -1,5 +1,6 @@
-// Final pass: HDR + bloom, exposure, tone map (ACES fit or Reinhard), the mood's channel
-// mask, sRGB encoding, written to an rgba8unorm storage texture (the page blits it).
+// Final pass: HDR + bloom, exposure, tone map (ACES fit or Reinhard), sRGB encoding, the
+// mood's contrast (about mid grey, in display space where mid grey is 0.5), written to an
+// rgba8unorm storage texture (the page blits it).
 
 @group(0) @binding(1) var hdr: texture_2d<f32>;
 @group(0) @binding(2) var bloom: texture_2d<f32>;
@@ -41,6 +42,10 @@ fn tonemap_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     } else {
         m = tonemap_aces(c);
     }
-    m = clamp(m, vec3<f32>(0.0), vec3<f32>(1.0)) * globals.channels.xyz;
-    textureStore(ldr_out, vec2<i32>(gid.xy), vec4<f32>(linear_to_srgb(m), 1.0));
+    m = clamp(m, vec3<f32>(0.0), vec3<f32>(1.0));
+    var out = linear_to_srgb(m);
+    if (globals.grade_post.x != 1.0) {
+        out = clamp((out - vec3<f32>(0.5)) * globals.grade_post.x + vec3<f32>(0.5), vec3<f32>(0.0), vec3<f32>(1.0));
+    }
+    textureStore(ldr_out, vec2<i32>(gid.xy), vec4<f32>(out, 1.0));
 }

@@ -10,6 +10,7 @@ mod bench;
 mod fpga;
 mod mood;
 mod render;
+mod render_sheet;
 mod scenes;
 mod serve;
 mod song_frames;

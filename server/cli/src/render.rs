@@ -1,6 +1,7 @@
 //! `raybeat render`: one frame (PNG), a PNG sequence (DIR/) or an mp4 (via ffmpeg, with the
 //! song's audio) of a scene, each frame taken from the song's pipeline output (Analyzer and
-//! mood) at its song time and resolved by the scene's rig.
+//! mood) at its song time and resolved by the scene's rig; or, with `--sheet`, a contact
+//! sheet of every scene under every mood configuration (`render_sheet.rs`).
 
 use anyhow::Context;
 use clap::Args;
@@ -20,9 +21,9 @@ pub struct RenderArgs {
     /// Scene name (see `raybeat scenes`).
     #[arg(long, default_value = "menger")]
     pub scene: String,
-    /// Song time of a single frame, seconds.
-    #[arg(long, default_value_t = 0.0)]
-    pub time: f64,
+    /// Song time of a single frame (default 0) or of the sheet's frames (default 10), seconds.
+    #[arg(long)]
+    pub time: Option<f64>,
     /// Audio file to analyse (wav, mp3, flac, ogg, ...).
     #[arg(long, conflicts_with = "demo")]
     pub song: Option<PathBuf>,
@@ -41,8 +42,16 @@ pub struct RenderArgs {
     #[arg(long)]
     pub duration: Option<f64>,
     /// frame.png (one frame), DIR/ (PNG sequence) or video.mp4.
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "sheet")]
+    pub out: Option<PathBuf>,
+    /// Write a contact sheet instead: every scene (rows) under every mood configuration
+    /// (columns), labelled, to this PNG; prints each tile's luma span, channel balance and
+    /// colourfulness.
+    #[arg(long, conflicts_with_all = ["out", "frame", "scene", "size"])]
+    pub sheet: Option<PathBuf>,
+    /// Size of one contact-sheet tile, WxH.
+    #[arg(long, default_value = "320x180")]
+    pub tile: String,
     /// Parameter override name=value (repeatable).
     #[arg(long = "param", value_name = "NAME=VALUE")]
     pub params: Vec<String>,
@@ -95,7 +104,7 @@ fn render_given_frame(path: &Path, args: &RenderArgs) -> anyhow::Result<()> {
     let scene = if frame.scene.is_empty() { args.scene.clone() } else { frame.scene.clone() };
     let def = catalog().require(&scene)?;
     let (w, h) = parse_size(&args.size, "--size", MAX_SIZE, MAX_SIZE)?;
-    let Output::Png(out) = classify(&args.out)? else {
+    let Output::Png(out) = classify(args.out.as_deref().unwrap_or(Path::new("")))? else {
         return Err(Error::bad_input("--out", "--frame renders one PNG").into());
     };
     let opts = RenderOptions { cone: !args.no_cone, ..Default::default() };
@@ -106,16 +115,27 @@ fn render_given_frame(path: &Path, args: &RenderArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `--time`, checked; `default` when not given.
+pub fn time_arg(time: Option<f64>, default: f64) -> Result<f64, Error> {
+    match time {
+        None => Ok(default),
+        Some(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        Some(_) => Err(Error::bad_input("--time", "must be a finite time >= 0 seconds")),
+    }
+}
+
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.frame {
         return render_given_frame(path, &args);
     }
+    if let Some(sheet) = &args.sheet {
+        return super::render_sheet::run(sheet, &args);
+    }
     let def = catalog().require(&args.scene)?;
     let (w, h) = parse_size(&args.size, "--size", MAX_SIZE, MAX_SIZE)?;
-    let output = classify(&args.out)?;
-    if !(args.time.is_finite() && args.time >= 0.0) {
-        return Err(Error::bad_input("--time", "must be a finite time >= 0 seconds").into());
-    }
+    let out = args.out.clone().ok_or_else(|| Error::bad_input("--out", "give --out FILE (or --sheet FILE)"))?;
+    let output = classify(&out)?;
+    let time = time_arg(args.time, 0.0)?;
     if args.fps == 0 || args.fps > 240 {
         return Err(Error::bad_input("--fps", "must be 1..=240").into());
     }
@@ -131,10 +151,10 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let frame_at = |t: f64| song.as_ref().map(|s| s.frame_at(t)).unwrap_or_else(|| ParamFrame::silent(t));
 
     if let Output::Png(path) = &output {
-        let f = settled_frame(&mut rig, frame_at, args.time, &overrides);
+        let f = settled_frame(&mut rig, frame_at, time, &overrides);
         let img = renderer.render(&def.name, &f, w, h, &opts)?;
         png::write_png(path, w, h, &img.rgba)?;
-        eprintln!("wrote {} ({w}x{h}, scene {}, t = {:.3} s)", path.display(), def.name, args.time);
+        eprintln!("wrote {} ({w}x{h}, scene {}, t = {:.3} s)", path.display(), def.name, time);
         return Ok(());
     }
 
@@ -189,6 +209,6 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         let _ = std::fs::remove_file(&tmp_wav);
         r?;
     }
-    eprintln!("wrote {} frames of {} at {w}x{h}, {} fps to {}", n, def.name, args.fps, args.out.display());
+    eprintln!("wrote {} frames of {} at {w}x{h}, {} fps to {}", n, def.name, args.fps, out.display());
     Ok(())
 }

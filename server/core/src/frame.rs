@@ -78,6 +78,43 @@ pub struct Mood {
     pub blend: f32,
 }
 
+/// A mood's colour grade for the WebGPU renderer (the FPGA keeps its channel enables and
+/// colour shifts: that is its 3-bit hardware). The material stage moves every surface, sky
+/// and emission colour onto a two-hue gradient (`base_hue` to `accent_hue`, following the
+/// scene's own hue so its patterns stay) at `saturation`; the post stage applies `contrast`
+/// and tints fog and glow. `strength` 0 leaves the scene's own colours (no mood heard).
+#[cfg_attr(test, derive(ts_rs::TS))]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Palette {
+    /// Hue of the main surfaces, in turns (0 red, 1/3 green, 2/3 blue).
+    pub base_hue: f32,
+    /// Hue of the scene's secondary colours, in turns.
+    pub accent_hue: f32,
+    /// Saturation multiplier of the graded colours (1 = the scene's own).
+    pub saturation: f32,
+    /// Contrast of the final image about mid grey (1 = unchanged).
+    pub contrast: f32,
+    /// Fog colour, linear RGB (mixed over the scene's by `strength`).
+    pub fog_color: [f32; 3],
+    /// Near-miss glow colour, linear RGB (mixed over the scene's by `strength`).
+    pub glow_color: [f32; 3],
+    /// 0 = the scene's own colours, 1 = the full grade.
+    pub strength: f32,
+}
+
+impl Palette {
+    pub fn all_finite(&self) -> bool {
+        let p = self;
+        [p.base_hue, p.accent_hue, p.saturation, p.contrast, p.strength].iter().chain(&p.fog_color).chain(&p.glow_color).all(|v| v.is_finite())
+    }
+}
+
+impl Default for Palette {
+    fn default() -> Self {
+        Palette { base_hue: 0.0, accent_hue: 0.5, saturation: 1.0, contrast: 1.0, fog_color: [0.0; 3], glow_color: [0.0; 3], strength: 0.0 }
+    }
+}
+
 /// The visual configuration chosen by mood x energy (one of six), as the FPGA source used it
 /// and extended for the WebGPU renderer. Filled by `mood/`, read by the page, the headless
 /// renderer and the FPGA driver. Values are already blended between the previous and the
@@ -87,8 +124,11 @@ pub struct Mood {
 pub struct Visual {
     /// Depth-band shifts per channel R, G, B and fog (powers of two on the FPGA).
     pub color_shift: [f32; 4],
-    /// Channel enables R, G, B, fog.
+    /// Channel enables R, G, B, fog: the FPGA's colour path only (the WebGPU renderer
+    /// grades with `palette` instead; a channel kill there destroys the image).
     pub channels: [bool; 4],
+    /// The colour grade of the WebGPU renderer.
+    pub palette: Palette,
     /// Fog density multiplier for the WebGPU renderer.
     pub fog: f32,
     /// Camera flight: speed, turn, rate.
@@ -105,6 +145,7 @@ impl Default for Visual {
         Visual {
             color_shift: [4.0, 5.0, 3.0, 2.0],
             channels: [true; 4],
+            palette: Palette::default(),
             fog: 1.0,
             flight: [0.05, 0.01, 0.001],
             exposure: 1.0,
@@ -209,6 +250,7 @@ impl ParamFrame {
             && self.mood.probs.iter().all(|v| v.is_finite())
             && self.visual.color_shift.iter().chain(self.visual.flight.iter()).all(|v| v.is_finite())
             && [self.visual.fog, self.visual.exposure, self.visual.bloom, self.camera.fov_y].iter().all(|v| v.is_finite())
+            && self.visual.palette.all_finite()
             && self.camera.eye.iter().chain(self.camera.target.iter()).chain(self.camera.up.iter()).all(|v| v.is_finite())
     }
 }
@@ -239,6 +281,7 @@ mod tests {
             decl::<Groups>(&cfg),
             decl::<Beat>(&cfg),
             decl::<Mood>(&cfg),
+            decl::<Palette>(&cfg),
             decl::<Visual>(&cfg),
             decl::<Camera>(&cfg),
             decl::<ParamFrame>(&cfg),

@@ -5,14 +5,17 @@
 //! * [`gpu`]: adapter and device setup (kept apart from rendering)
 //! * [`Renderer`]: pipelines per scene, passes cone -> march -> bloom -> tonemap
 //! * [`png`]: PNG files; [`video`]: PNG sequences and ffmpeg export
+//! * [`sheet`]: contact sheets of labelled tiles ([`label`]: the 5x7 bitmap font)
 //!
 //! Image metrics, the Lipschitz probe and synthetic frames are the lab crate's.
 
 pub mod gpu;
+pub mod label;
 mod options;
 pub mod png;
 mod renderer;
 pub mod shaders;
+pub mod sheet;
 mod stats;
 pub mod uniforms;
 pub mod video;

@@ -34,7 +34,8 @@ pub struct Globals {
     pub fog: [f32; 4],
     pub glow: [f32; 4],
     pub post: [f32; 4],
-    pub channels: [f32; 4],
+    pub grade: [f32; 4],
+    pub grade_post: [f32; 4],
     pub params: [[f32; 4]; 4],
     pub bands: [[f32; 4]; 16],
 }
@@ -77,10 +78,11 @@ pub const FIELDS: &[FieldDoc] = &[
     field!(light0_color, "rgb colour, w kind (0 directional with shadows, 1 headlight at the eye)", "catalog look.lights[0]"),
     field!(light1, "as light0", "catalog look.lights[1]"),
     field!(light1_color, "as light0_color", "catalog look.lights[1]"),
-    field!(fog, "rgb fog colour, w density per unit (look.fog_density * visual.fog)", "catalog look, frame.visual.fog"),
-    field!(glow, "rgb glow colour * strength, w width in pixel footprints", "catalog look"),
+    field!(fog, "rgb fog colour (look.fog mixed towards palette.fog_color by palette.strength), w density per unit (look.fog_density * visual.fog)", "catalog look, frame.visual"),
+    field!(glow, "rgb glow colour (look.glow mixed towards palette.glow_color by palette.strength) * strength, w width in pixel footprints", "catalog look, frame.visual.palette"),
     field!(post, "x exposure (look * visual), y bloom threshold, z bloom intensity (look * visual.bloom / 0.5, 0 without bloom), w tone map 0 ACES 1 Reinhard", "catalog look, frame.visual, RenderOptions"),
-    field!(channels, "R, G, B enables 0/1, w fog enable 0/1", "frame.visual.channels"),
+    field!(grade, "mood palette: x base hue (turns), y accent hue (turns), z saturation multiplier, w strength 0..1 (0 = the scene's own colours)", "frame.visual.palette"),
+    field!(grade_post, "x contrast about mid grey (1 = unchanged), yzw 0", "frame.visual.palette"),
     field!(params, 4, "16 scene parameters in catalog order, 4 per vec4 (param i = params[i/4][i%4]); unused = 0", "frame.params (rig)"),
     field!(bands, 16, "64 spectrum bands, 4 per vec4", "frame.bands"),
 ];
@@ -153,16 +155,21 @@ impl Globals {
             }
         }
         let vis = &frame.visual;
-        g.fog = v4(look.fog, look.fog_density * finite_or(vis.fog, 1.0).max(0.0));
+        let pal = if vis.palette.all_finite() { vis.palette } else { Default::default() };
+        let strength = pal.strength.clamp(0.0, 1.0);
+        let toward = |own: [f32; 3], mood: [f32; 3]| [0, 1, 2].map(|i| own[i] + (mood[i].max(0.0) - own[i]) * strength);
+        g.fog = v4(toward(look.fog, pal.fog_color), look.fog_density * finite_or(vis.fog, 1.0).max(0.0));
         let gs = look.glow_strength;
-        g.glow = [look.glow[0] * gs, look.glow[1] * gs, look.glow[2] * gs, look.glow_px];
+        let glow = toward(look.glow, pal.glow_color);
+        g.glow = [glow[0] * gs, glow[1] * gs, glow[2] * gs, look.glow_px];
         let bloom = if opts.bloom { look.bloom_intensity * finite_or(vis.bloom, 0.5).max(0.0) / 0.5 } else { 0.0 };
         let tonemap = match look.tonemap {
             Tonemap::Aces => 0.0,
             Tonemap::Reinhard => 1.0,
         };
         g.post = [look.exposure * finite_or(vis.exposure, 1.0).max(0.0), look.bloom_threshold, bloom, tonemap];
-        g.channels = vis.channels.map(flag);
+        g.grade = [pal.base_hue.rem_euclid(1.0), pal.accent_hue.rem_euclid(1.0), pal.saturation.clamp(0.0, 4.0), strength];
+        g.grade_post = [pal.contrast.clamp(0.25, 4.0), 0.0, 0.0, 0.0];
 
         for (i, p) in scene.params.iter().take(MAX_PARAMS).enumerate() {
             let v = frame.params.get(&p.name).copied().filter(|v| v.is_finite()).unwrap_or(p.default);

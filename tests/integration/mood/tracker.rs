@@ -4,7 +4,7 @@
 use raybeat_core::frame::{Beat, ParamFrame};
 use raybeat_core::mood::configs::{config_id, configuration};
 use raybeat_core::mood::mlp::{Class, Mlp};
-use raybeat_core::mood::selector::{Selector, DWELL_S};
+use raybeat_core::mood::selector::{blend_beats, Selector, DWELL_S, FALLBACK_BLEND_S};
 use raybeat_core::mood::MoodTracker;
 
 const HAPPY: [f32; 3] = [0.8, 0.1, 0.1];
@@ -58,32 +58,59 @@ fn a_mood_must_win_by_the_margin_to_replace_the_shown_one() {
 }
 
 #[test]
-fn a_change_blends_in_from_the_next_beat_over_two_beats() {
+fn a_change_blends_in_from_the_next_beat_over_two_seconds_at_120_bpm() {
     let mut s = Selector::default();
     s.update(0.0, HAPPY, 0.8);
     s.update(9.0, SAD, 0.2);
-    // The change is noticed mid-beat 10: nothing moves until beat 11.
+    // The change is noticed mid-beat 10: nothing moves until beat 11; at 120 BPM the
+    // blend takes 4 beats (2 s), the choice closest to 3 s.
+    assert_eq!(blend_beats(120.0), 4.0);
     assert_eq!(s.blend_weight(9.0, &beat(10, 0.3)), 0.0);
     assert_eq!(s.blend_weight(9.2, &beat(10, 0.9)), 0.0);
     assert_eq!(s.blend_weight(9.35, &beat(11, 0.0)), 0.0);
-    let mid = s.blend_weight(9.85, &beat(12, 0.0));
-    assert!((mid - 0.5).abs() < 1e-6, "half way after one of two beats: {mid}");
-    assert_eq!(s.blend_weight(10.35, &beat(13, 0.0)), 1.0);
+    let quarter = s.blend_weight(9.85, &beat(12, 0.0));
+    assert!((quarter - 0.15625).abs() < 1e-6, "smoothstep(1/4) after one of four beats: {quarter}");
+    let mid = s.blend_weight(10.35, &beat(13, 0.0));
+    assert!((mid - 0.5).abs() < 1e-6, "half way after two of four beats: {mid}");
+    assert_eq!(s.blend_weight(11.35, &beat(15, 0.0)), 1.0);
     assert_eq!(s.visual(1.0), configuration(config_id(Class::Sad, false)));
     assert_eq!(s.visual(0.0), configuration(config_id(Class::Happy, true)));
     // Finished blends stay finished.
-    assert_eq!(s.blend_weight(11.0, &beat(14, 0.5)), 1.0);
+    assert_eq!(s.blend_weight(12.0, &beat(16, 0.5)), 1.0);
 }
 
 #[test]
-fn without_a_beat_clock_the_blend_takes_one_second() {
+fn blends_last_two_to_four_seconds_at_every_tempo() {
+    for bpm in 50..=200 {
+        let secs = blend_beats(bpm as f32) * 60.0 / bpm as f64;
+        assert!((2.0..=4.0).contains(&secs), "{bpm} BPM: {} beats = {secs:.2} s", blend_beats(bpm as f32));
+    }
+}
+
+#[test]
+fn a_blend_that_loses_its_beat_goes_on_from_where_it_was() {
+    let mut s = Selector::default();
+    s.update(0.0, HAPPY, 0.8);
+    s.update(9.0, SAD, 0.2);
+    s.blend_weight(9.0, &beat(10, 0.5));
+    let mid = s.blend_weight(10.5, &beat(13, 0.0));
+    assert!((mid - 0.5).abs() < 1e-6);
+    let none = Beat { index: -1, ..Default::default() };
+    let after = s.blend_weight(10.6, &none);
+    assert!((after - 0.5).abs() < 1e-6, "no jump when the beat is lost: {after}");
+    assert!(s.blend_weight(10.6 + FALLBACK_BLEND_S / 2.0, &none) == 1.0);
+}
+
+#[test]
+fn without_a_beat_clock_the_blend_takes_three_seconds() {
     let mut s = Selector::default();
     s.update(0.0, HAPPY, 0.8);
     s.update(9.0, SAD, 0.2);
     let none = Beat { index: -1, ..Default::default() };
+    assert_eq!(FALLBACK_BLEND_S, 3.0);
     assert_eq!(s.blend_weight(20.0, &none), 0.0);
-    assert!((s.blend_weight(20.5, &none) - 0.5).abs() < 1e-6);
-    assert_eq!(s.blend_weight(21.0, &none), 1.0);
+    assert!((s.blend_weight(21.5, &none) - 0.5).abs() < 1e-6);
+    assert_eq!(s.blend_weight(23.0, &none), 1.0);
 }
 
 fn tone(freq: f32, amp: f32, secs: f32, sr: u32) -> Vec<f32> {
@@ -153,7 +180,8 @@ fn a_new_passage_changes_the_visuals_the_frames_carry() {
     assert_eq!(g.mood.label, "angry");
     assert_eq!(g.mood.config_id, config_id(Class::Angry, true));
     assert_eq!(g.mood.blend, 0.0, "blend waits for the next beat");
-    g.beat = beat(43, 0.0);
+    // Anchored at beat 41; at 120 BPM the blend takes 4 beats.
+    g.beat = beat(45, 0.0);
     t.apply(&mut g);
     assert_eq!(g.mood.blend, 1.0);
     assert_ne!(g.visual, before);

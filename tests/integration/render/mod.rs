@@ -1,5 +1,6 @@
 mod cli;
 mod cone;
 mod golden;
+mod looks;
 mod shaders;
 mod stability;

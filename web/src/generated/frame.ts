@@ -87,6 +87,43 @@ config_id: number,
 blend: number, };
 
 /**
+ * A mood's colour grade for the WebGPU renderer (the FPGA keeps its channel enables and
+ * colour shifts: that is its 3-bit hardware). The material stage moves every surface, sky
+ * and emission colour onto a two-hue gradient (`base_hue` to `accent_hue`, following the
+ * scene's own hue so its patterns stay) at `saturation`; the post stage applies `contrast`
+ * and tints fog and glow. `strength` 0 leaves the scene's own colours (no mood heard).
+ */
+export type Palette = {
+/**
+ * Hue of the main surfaces, in turns (0 red, 1/3 green, 2/3 blue).
+ */
+base_hue: number,
+/**
+ * Hue of the scene's secondary colours, in turns.
+ */
+accent_hue: number,
+/**
+ * Saturation multiplier of the graded colours (1 = the scene's own).
+ */
+saturation: number,
+/**
+ * Contrast of the final image about mid grey (1 = unchanged).
+ */
+contrast: number,
+/**
+ * Fog colour, linear RGB (mixed over the scene's by `strength`).
+ */
+fog_color: [number, number, number],
+/**
+ * Near-miss glow colour, linear RGB (mixed over the scene's by `strength`).
+ */
+glow_color: [number, number, number],
+/**
+ * 0 = the scene's own colours, 1 = the full grade.
+ */
+strength: number, };
+
+/**
  * The visual configuration chosen by mood x energy (one of six), as the FPGA source used it
  * and extended for the WebGPU renderer. Filled by `mood/`, read by the page, the headless
  * renderer and the FPGA driver. Values are already blended between the previous and the
@@ -98,9 +135,14 @@ export type Visual = {
  */
 color_shift: [number, number, number, number],
 /**
- * Channel enables R, G, B, fog.
+ * Channel enables R, G, B, fog: the FPGA's colour path only (the WebGPU renderer
+ * grades with `palette` instead; a channel kill there destroys the image).
  */
 channels: [boolean, boolean, boolean, boolean],
+/**
+ * The colour grade of the WebGPU renderer.
+ */
+palette: Palette,
 /**
  * Fog density multiplier for the WebGPU renderer.
  */

@@ -3,10 +3,10 @@
 // packed[G.cam_up + 3] is cam_up.w.
 
 /** Size of the Globals block in bytes. */
-export const GLOBALS_SIZE = 624;
+export const GLOBALS_SIZE = 640;
 
 /** Floats in the Globals block. */
-export const GLOBALS_FLOATS = 156;
+export const GLOBALS_FLOATS = 160;
 
 /** First float index of each field (its byte offset / 4). */
 export const G = {
@@ -40,18 +40,20 @@ export const G = {
   light1: 52,
   /** as light0_color. Source: catalog look.lights[1]. Bytes 224..240. */
   light1_color: 56,
-  /** rgb fog colour, w density per unit (look.fog_density * visual.fog). Source: catalog look, frame.visual.fog. Bytes 240..256. */
+  /** rgb fog colour (look.fog mixed towards palette.fog_color by palette.strength), w density per unit (look.fog_density * visual.fog). Source: catalog look, frame.visual. Bytes 240..256. */
   fog: 60,
-  /** rgb glow colour * strength, w width in pixel footprints. Source: catalog look. Bytes 256..272. */
+  /** rgb glow colour (look.glow mixed towards palette.glow_color by palette.strength) * strength, w width in pixel footprints. Source: catalog look, frame.visual.palette. Bytes 256..272. */
   glow: 64,
   /** x exposure (look * visual), y bloom threshold, z bloom intensity (look * visual.bloom / 0.5, 0 without bloom), w tone map 0 ACES 1 Reinhard. Source: catalog look, frame.visual, RenderOptions. Bytes 272..288. */
   post: 68,
-  /** R, G, B enables 0/1, w fog enable 0/1. Source: frame.visual.channels. Bytes 288..304. */
-  channels: 72,
-  /** 16 scene parameters in catalog order, 4 per vec4 (param i = params[i/4][i%4]); unused = 0. Source: frame.params (rig). Bytes 304..368. */
-  params: 76,
-  /** 64 spectrum bands, 4 per vec4. Source: frame.bands. Bytes 368..624. */
-  bands: 92,
+  /** mood palette: x base hue (turns), y accent hue (turns), z saturation multiplier, w strength 0..1 (0 = the scene's own colours). Source: frame.visual.palette. Bytes 288..304. */
+  grade: 72,
+  /** x contrast about mid grey (1 = unchanged), yzw 0. Source: frame.visual.palette. Bytes 304..320. */
+  grade_post: 76,
+  /** 16 scene parameters in catalog order, 4 per vec4 (param i = params[i/4][i%4]); unused = 0. Source: frame.params (rig). Bytes 320..384. */
+  params: 80,
+  /** 64 spectrum bands, 4 per vec4. Source: frame.bands. Bytes 384..640. */
+  bands: 96,
 } as const;
 
 /** Length of each field in floats. */
@@ -74,7 +76,8 @@ export const G_FLOATS = {
   fog: 4,
   glow: 4,
   post: 4,
-  channels: 4,
+  grade: 4,
+  grade_post: 4,
   params: 16,
   bands: 64,
 } as const;

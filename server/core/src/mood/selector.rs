@@ -4,8 +4,10 @@
 //!   the previous side holds); the shown mood only changes when the new mood's probability
 //!   beats the shown one's by `LABEL_MARGIN`.
 //! * Dwell: a configuration stays at least `DWELL_S` seconds of song time.
-//! * Blend: a change starts on the next beat and takes `BLEND_BEATS` beats (or
-//!   `FALLBACK_BLEND_S` seconds when no beat is tracked), eased by smoothstep.
+//! * Blend: a change starts on the next beat and takes the whole number of beats among
+//!   [`BLEND_BEAT_CHOICES`] closest to `BLEND_TARGET_S` (so 2-4 s at 50-200 BPM: a slow fade
+//!   reads as a change of mood, a cut as a glitch), or `FALLBACK_BLEND_S` seconds when no
+//!   beat is tracked, eased by smoothstep.
 
 use super::configs::{blend, config_class, config_id, configuration};
 use super::mlp::{argmax, Class, CLASSES};
@@ -15,15 +17,23 @@ pub const DWELL_S: f64 = 8.0;
 pub const ENERGY_HIGH_ON: f32 = 0.55;
 pub const ENERGY_HIGH_OFF: f32 = 0.45;
 pub const LABEL_MARGIN: f32 = 0.15;
-pub const BLEND_BEATS: f64 = 2.0;
-pub const FALLBACK_BLEND_S: f64 = 1.0;
+pub const BLEND_BEAT_CHOICES: [f64; 5] = [2.0, 4.0, 8.0, 12.0, 16.0];
+pub const BLEND_TARGET_S: f64 = 3.0;
+pub const FALLBACK_BLEND_S: f64 = 3.0;
+
+/// Beats a blend takes at `bpm`: the choice whose length is closest to `BLEND_TARGET_S`.
+pub fn blend_beats(bpm: f32) -> f64 {
+    let period = 60.0 / (bpm as f64).clamp(20.0, 400.0);
+    let err = |n: f64| (n * period - BLEND_TARGET_S).abs();
+    BLEND_BEAT_CHOICES.into_iter().fold(BLEND_BEAT_CHOICES[0], |best, n| if err(n) < err(best) { n } else { best })
+}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum BlendClock {
     /// Waiting for the first frame after the change to anchor the blend.
     Pending,
-    /// Starts at this beat position (beat index + phase).
-    Beats { start: f64 },
+    /// Starts at this beat position (beat index + phase) and takes `len` beats.
+    Beats { start: f64, len: f64 },
     /// No beat tracked: starts at this song time.
     Seconds { start: f64 },
     Done,
@@ -36,13 +46,15 @@ pub struct Selector {
     high_energy: bool,
     changed_at: f64,
     clock: BlendClock,
+    /// Beat position of the last tracked frame (to carry a blend over a lost beat).
+    last_pos: f64,
     /// Number of configuration changes so far (tests and diagnostics).
     pub changes: u32,
 }
 
 impl Default for Selector {
     fn default() -> Self {
-        Selector { current: None, previous: 0, high_energy: false, changed_at: f64::NEG_INFINITY, clock: BlendClock::Done, changes: 0 }
+        Selector { current: None, previous: 0, high_energy: false, changed_at: f64::NEG_INFINITY, clock: BlendClock::Done, last_pos: 0.0, changes: 0 }
     }
 }
 
@@ -72,7 +84,7 @@ impl Selector {
         let class = if best != shown && probs[best.index()] >= probs[shown.index()] + LABEL_MARGIN { best } else { shown };
         let candidate = config_id(class, self.high_energy);
         if candidate != cur && time - self.changed_at >= DWELL_S {
-            // Dwell (8 s) outlasts any blend (2 beats >= 0.67 s at 180 BPM), so `cur` is fully shown.
+            // Dwell (8 s) outlasts any blend (at most 16 beats at the tempo that picks 16, 4 s), so `cur` is fully shown.
             self.previous = cur;
             self.current = Some(candidate);
             self.changed_at = time;
@@ -89,15 +101,19 @@ impl Selector {
         let pos = beat.index as f64 + beat.phase.clamp(0.0, 1.0) as f64;
         if self.clock == BlendClock::Pending {
             // Anchor at the next beat boundary, or now when no beat is tracked.
-            self.clock = if tracked { BlendClock::Beats { start: pos.floor() + 1.0 } } else { BlendClock::Seconds { start: time } };
+            self.clock = if tracked { BlendClock::Beats { start: pos.floor() + 1.0, len: blend_beats(beat.bpm) } } else { BlendClock::Seconds { start: time } };
+        }
+        if tracked {
+            self.last_pos = pos;
         }
         let progress = match self.clock {
             BlendClock::Done | BlendClock::Pending => return 1.0,
-            BlendClock::Beats { start } if tracked => (pos - start) / BLEND_BEATS,
-            // The beat was lost mid-blend: finish on the time clock from here.
-            BlendClock::Beats { .. } => {
-                self.clock = BlendClock::Seconds { start: time };
-                0.0
+            BlendClock::Beats { start, len } if tracked => (pos - start) / len,
+            // The beat was lost mid-blend: finish on the time clock from where it had got to.
+            BlendClock::Beats { start, len } => {
+                let done = ((self.last_pos - start) / len).clamp(0.0, 1.0);
+                self.clock = BlendClock::Seconds { start: time - done * FALLBACK_BLEND_S };
+                done
             }
             BlendClock::Seconds { start } => (time - start) / FALLBACK_BLEND_S,
         };
