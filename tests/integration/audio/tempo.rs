@@ -134,7 +134,7 @@ fn trimming_the_beat_list_needs_onsets_and_keeps_beats_before_the_last_one() {
 }
 
 #[test]
-fn demo_song_beats_follow_its_tempo_change_and_quiet_passage() {
+fn demo_song_beats_follow_its_tempo_changes_and_quiet_passage() {
     let d = demo_song();
     let s = run(&d.audio, &AnalyzerConfig::default());
     let f = beat_f(&d.beats, &s.beats);
@@ -142,7 +142,16 @@ fn demo_song_beats_follow_its_tempo_change_and_quiet_passage() {
     println!("demo: beat F {f:.3}, CMLt {:.3}, tempo {:.1}", c.cml_t, s.tempo_bpm);
     assert!(f >= 0.95, "demo beat F {f}");
     assert!(c.cml_t >= 0.9, "demo CMLt {}", c.cml_t);
-    let (change_t, new_bpm) = d.tempo_segments[1];
-    let late = s.frames.iter().filter(|fr| fr.time > change_t + 4.0);
-    assert!(late.clone().all(|fr| ((fr.beat.bpm - new_bpm) / new_bpm).abs() < 0.02), "tempo change not followed");
+    // happy, then (after the break, which keeps the happy tempo) sad at a slower tempo, then
+    // angry at a faster one: the frame tempo within 2% of each from 4 s after its start to
+    // the start of the next (the last: to the end of the song).
+    let segs = &d.tempo_segments;
+    assert!(segs.len() >= 3, "the demo should change tempo twice: {segs:?}");
+    for (i, &(start, bpm)) in segs.iter().enumerate() {
+        let end = segs.get(i + 1).map_or(f64::INFINITY, |g| g.0);
+        let frames: Vec<_> = s.frames.iter().filter(|fr| fr.time >= start + 4.0 && fr.time < end).collect();
+        assert!(!frames.is_empty(), "no frames in the {bpm} BPM section");
+        let bad: Vec<_> = frames.iter().filter(|fr| ((fr.beat.bpm - bpm) / bpm).abs() >= 0.02).map(|fr| (fr.time, fr.beat.bpm)).collect();
+        assert!(bad.is_empty(), "{bpm} BPM from {start:.2} s not followed: {:?}", &bad[..bad.len().min(10)]);
+    }
 }
