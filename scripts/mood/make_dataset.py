@@ -289,7 +289,7 @@ def main():
                         "--out", features], cwd=ROOT, check=True)
         # The shipped model is exactly this training run (a test retrains and compares).
         subprocess.run(["cargo", "run", "--quiet", "--", "mood", "train", features,
-                        "--out", os.path.join(ROOT, "server", "src", "mood", "model.json")],
+                        "--out", os.path.join(ROOT, "server", "core", "src", "mood", "model.json")],
                        cwd=ROOT, check=True)
 
 

@@ -40,6 +40,9 @@ pub enum MoodAction {
         #[arg(long, default_value_t = TrainConfig::default().epochs)]
         epochs: usize,
     },
+    /// Fit the energy and valence calibrations on the training rows of features.csv (its
+    /// energy_raw and valence_raw columns) and print them as affect.rs states them.
+    Calibrate { features: PathBuf },
     /// Audio features of the rendered data set: renders.csv -> features.csv.
     Features {
         renders: PathBuf,
@@ -63,6 +66,13 @@ pub fn run(args: MoodArgs) -> anyhow::Result<()> {
     match args.action {
         Some(MoodAction::Train { data, out, seed, epochs }) => train(&data, &out, TrainConfig { seed, epochs, ..TrainConfig::default() }),
         Some(MoodAction::Features { renders, out }) => features(&renders, &out),
+        Some(MoodAction::Calibrate { features }) => {
+            let text = std::fs::read_to_string(&features).map_err(|e| raybeat_core::Error::user_file(&features, e))?;
+            let (e, v) = raybeat_lab::mood::calibrate::fit_table(&text, &features.display().to_string())?;
+            println!("pub const ENERGY_CALIBRATION: Calibration = Calibration {{ scale: {:.3}, center: {:.4} }};", e.scale, e.center);
+            println!("pub const VALENCE_CALIBRATION: Calibration = Calibration {{ scale: {:.3}, center: {:.4} }};", v.scale, v.center);
+            Ok(())
+        }
         Some(MoodAction::Variants { renders }) => variants(&renders),
         Some(MoodAction::Eval { features, epochs, learning_rate }) => {
             let cfg = TrainConfig { epochs, learning_rate, ..TrainConfig::default() };

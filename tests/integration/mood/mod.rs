@@ -1,4 +1,5 @@
 mod csv;
+mod demo;
 mod features;
 mod model;
 mod tracker;

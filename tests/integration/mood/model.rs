@@ -2,13 +2,14 @@
 //! file, and the trainer's determinism and reproducibility of the shipped weights.
 
 use raybeat_lab::mood::dataset::{read_csv, test_rows, training_rows};
-use raybeat_core::mood::mlp::{argmax, Mlp, TrainConfig};
+use raybeat_core::mood::affect::{allowed, ENERGY_CALIBRATION, VALENCE_CALIBRATION};
+use raybeat_core::mood::mlp::{argmax, Mlp, TrainConfig, CLASSES};
 use raybeat_core::mood::model::{ModelFile, MODEL_VERSION};
 
 /// Hidden units 0..2 carry energy, valence and (0.5 - energy); logits are
 /// happy = 0.1 + 2 h1, sad = h2, angry = -0.2 + 3 h0.
 const KNOWN: &str = r#"{
-  "format": "raybeat-mood-mlp", "version": 1,
+  "format": "raybeat-mood-mlp", "version": 2,
   "inputs": ["energy", "valence"], "classes": ["happy", "sad", "angry"],
   "train": {"config": {"seed": 0, "epochs": 0, "learning_rate": 0.0}, "rows": 0, "data": "hand-made"},
   "weights": {
@@ -43,12 +44,12 @@ fn inference_matches_hand_computed_probabilities_for_known_weights() {
 
 #[test]
 fn a_model_file_of_another_version_is_rejected_with_a_clear_error() {
-    let wrong = KNOWN.replace("\"version\": 1", "\"version\": 2");
+    let wrong = KNOWN.replace("\"version\": 2", "\"version\": 1");
     let e = ModelFile::parse(&wrong, "old.json").unwrap_err();
     assert!(e.is_bad_input());
     let msg = e.to_string();
-    assert!(msg.contains("old.json") && msg.contains("version 2") && msg.contains(&format!("version {MODEL_VERSION}")), "{msg}");
-    let e = ModelFile::parse(&KNOWN.replace("\"version\": 1,", ""), "x").unwrap_err();
+    assert!(msg.contains("old.json") && msg.contains("version 1") && msg.contains(&format!("version {MODEL_VERSION}")), "{msg}");
+    let e = ModelFile::parse(&KNOWN.replace("\"version\": 2,", ""), "x").unwrap_err();
     assert!(e.to_string().contains("no version"), "{e}");
     let e = ModelFile::parse(&KNOWN.replace("raybeat-mood-mlp", "something-else"), "x").unwrap_err();
     assert!(e.to_string().contains("not a raybeat mood model"), "{e}");
@@ -119,4 +120,47 @@ fn the_shipped_model_is_reproduced_by_training_on_the_committed_csv() {
     let correct = test.iter().filter(|(x, y)| argmax(&shipped.weights.probs(*x)) == *y).count();
     let acc = correct as f32 / test.len() as f32;
     assert!(acc >= 0.90, "held-out accuracy {acc}");
+}
+
+/// The shipped model follows the circumplex (issue 19): over a 101 x 101 grid of (energy,
+/// valence), its class is never one the rule forbids: valence above 0.55 is happy, below
+/// 0.45 it is angry above energy 0.55 and sad below 0.45, and energy below 0.45 is never
+/// angry. (The previous model called energy 0.58, valence 0.87 angry.)
+#[test]
+fn the_shipped_model_follows_the_quadrant_rule_over_a_grid() {
+    let m = ModelFile::shipped().weights;
+    let mut broken = Vec::new();
+    for i in 0..=100 {
+        for j in 0..=100 {
+            let (e, v) = (i as f32 / 100.0, j as f32 / 100.0);
+            let class = CLASSES[argmax(&m.probs([e, v]))];
+            if !allowed(e, v, class) {
+                broken.push(format!("({e:.2}, {v:.2}) -> {}", class.name()));
+            }
+        }
+    }
+    assert!(broken.is_empty(), "{} grid points break the rule: {:?}", broken.len(), &broken[..broken.len().min(20)]);
+    assert_eq!(CLASSES[argmax(&m.probs([0.58, 0.87]))].name(), "happy");
+}
+
+/// The calibration constants in affect.rs are what fitting the committed CSV's training rows
+/// gives (`raybeat mood calibrate data/mood/features.csv`), and the CSV's energy and valence
+/// columns are those constants applied to its raw columns: nobody tuned them by hand or on
+/// the held-out pieces.
+#[test]
+fn the_calibration_is_refitted_from_the_committed_training_rows() {
+    let text = std::fs::read_to_string(features_csv()).unwrap();
+    let (e, v) = raybeat_lab::mood::calibrate::fit_table(&text, "features.csv").unwrap();
+    for (fitted, shipped, name) in [(e, ENERGY_CALIBRATION, "energy"), (v, VALENCE_CALIBRATION, "valence")] {
+        assert!((fitted.scale - shipped.scale).abs() < 0.01 * shipped.scale.abs() + 1e-3, "{name} scale: fitted {fitted:?}, shipped {shipped:?}");
+        assert!((fitted.center - shipped.center).abs() < 1e-3, "{name} center: fitted {fitted:?}, shipped {shipped:?}");
+    }
+    let t = raybeat_lab::mood::corpus::Table::parse(&text, "features.csv").unwrap();
+    let col = |n: &str| t.column(n).unwrap();
+    let (ce, cv, cer, cvr) = (col("energy"), col("valence"), col("energy_raw"), col("valence_raw"));
+    for (line, row) in &t.rows {
+        let n = |c| t.number(row, *line, c).unwrap();
+        assert!((ENERGY_CALIBRATION.apply(n(cer)) - n(ce)).abs() < 2e-4, "line {line}: energy column is not the calibrated raw energy");
+        assert!((VALENCE_CALIBRATION.apply(n(cvr)) - n(cv)).abs() < 2e-4, "line {line}: valence column is not the calibrated raw valence");
+    }
 }

@@ -32,6 +32,10 @@ pub struct Features {
     pub tempo_confidence: f32,
     /// Mean attack sharpness (see `FrameFeatures::attack`), 0..~1.
     pub percussiveness: f32,
+    /// Power-weighted mean sensory roughness of the chroma frames (see
+    /// [`super::frames::roughness`]); 0 for silence.
+    #[serde(default)]
+    pub roughness: f32,
     /// Summed chroma (as `KeyMethod::SHIPPED` sums it), normalised to a maximum of 1.
     pub chroma: [f32; 12],
     /// Key from the chroma; `None` for silence or flat chroma.
@@ -95,6 +99,15 @@ pub fn summarize(frames: &[FrameFeatures], frame_rate: f32, tempo: (f32, f32)) -
     let (tempo_bpm, tempo_confidence) = tempo;
     let mean = |v: &dyn Fn(&FrameFeatures) -> f32| frames.iter().map(v).sum::<f32>() / n.max(1) as f32;
 
+    let (mut rw, mut rs) = (0.0f64, 0.0f64);
+    for f in frames {
+        if let Some(r) = f.roughness {
+            rw += f.power as f64;
+            rs += (f.power * r) as f64;
+        }
+    }
+    let roughness = if rw > 1e-12 { (rs / rw) as f32 } else { 0.0 };
+
     let method = KeyMethod::SHIPPED;
     let chroma = method.summed_chroma(frames.iter().filter_map(|f| f.chroma));
     Features {
@@ -108,6 +121,7 @@ pub fn summarize(frames: &[FrameFeatures], frame_rate: f32, tempo: (f32, f32)) -
         tempo_bpm,
         tempo_confidence,
         percussiveness: mean(&|f| f.attack),
+        roughness,
         chroma,
         key: estimate_key_with(&chroma, &method),
     }
@@ -128,7 +142,7 @@ mod tests {
     #[test]
     fn silence_summarises_to_finite_neutral_features() {
         let frames = vec![
-            FrameFeatures { power: 0.0, centroid_hz: 0.0, rolloff_hz: 0.0, flux: 0.0, attack: 0.0, chroma: Some([0.0; 12]) };
+            FrameFeatures { power: 0.0, centroid_hz: 0.0, rolloff_hz: 0.0, flux: 0.0, attack: 0.0, chroma: Some([0.0; 12]), roughness: Some(0.0) };
             500
         ];
         let f = summarize(&frames, 86.0, (120.0, 0.0));

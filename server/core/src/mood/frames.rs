@@ -40,6 +40,35 @@ pub struct FrameFeatures {
     pub attack: f32,
     /// Pitch-class magnitudes C..B, present on every `CHROMA_EVERY`-th frame.
     pub chroma: Option<[f32; 12]>,
+    /// Sensory roughness of the same 4096-point spectrum (see [`roughness`]), on the frames
+    /// that carry `chroma`.
+    pub roughness: Option<f32>,
+}
+
+/// Spectral peaks used for roughness: the strongest this many between these frequencies.
+const ROUGH_PEAKS: usize = 16;
+const ROUGH_LO_HZ: f32 = 50.0;
+const ROUGH_HI_HZ: f32 = 5000.0;
+
+/// Sensory roughness of a set of partials (frequency Hz, amplitude): the Plomp-Levelt
+/// dissonance curve in Sethares' parameterisation, summed over pairs with weight a_i a_j
+/// and divided by the sum of a_i^2, so it does not depend on loudness. A pure tone or an
+/// octave reads 0; partials a few tens of Hz apart (a minor second in the middle register,
+/// a distorted power chord's intermodulation) read high. Typical music: 0.01-0.15.
+pub fn roughness(partials: &[(f32, f32)]) -> f32 {
+    let energy: f32 = partials.iter().map(|p| p.1 * p.1).sum();
+    if energy <= 1e-12 {
+        return 0.0;
+    }
+    let mut sum = 0.0f32;
+    for (i, &(f1, a1)) in partials.iter().enumerate() {
+        for &(f2, a2) in &partials[i + 1..] {
+            let s = 0.24 / (0.0207 * f1.min(f2) + 18.96);
+            let df = (f2 - f1).abs();
+            sum += a1 * a2 * ((-3.5 * s * df).exp() - (-5.75 * s * df).exp());
+        }
+    }
+    (sum / energy).max(0.0)
 }
 
 /// Streaming frame extractor over mono samples.
@@ -193,11 +222,16 @@ impl FrameExtractor {
         self.prev_bands = bands;
 
         self.hops += 1;
-        let chroma = if self.hops.is_multiple_of(CHROMA_EVERY as u64) { Some(self.chroma()) } else { None };
-        FrameFeatures { power, centroid_hz, rolloff_hz, flux, attack, chroma }
+        let (chroma, roughness) = if self.hops.is_multiple_of(CHROMA_EVERY as u64) {
+            let (c, r) = self.chroma_and_roughness();
+            (Some(c), Some(r))
+        } else {
+            (None, None)
+        };
+        FrameFeatures { power, centroid_hz, rolloff_hz, flux, attack, chroma, roughness }
     }
 
-    fn chroma(&mut self) -> [f32; 12] {
+    fn chroma_and_roughness(&mut self) -> ([f32; 12], f32) {
         for (i, (dst, w)) in self.coarse_in.iter_mut().zip(&self.coarse_window).enumerate() {
             *dst = self.history[i] * w;
         }
@@ -230,7 +264,22 @@ impl FrameExtractor {
                 }
             }
         }
-        chroma
+        // Roughness from the strongest peaks (frequency refined by parabolic interpolation,
+        // so two partials a few bins apart are placed where they really are).
+        let bin_hz = self.sample_rate.max(1) as f32 / CHROMA_FFT as f32;
+        let (lo, hi) = (((ROUGH_LO_HZ / bin_hz) as usize).max(1), ((ROUGH_HI_HZ / bin_hz) as usize).min(mags.len() - 2));
+        let mut peaks: Vec<(f32, f32)> = (lo..=hi)
+            .filter(|&k| is_peak(k))
+            .map(|k| {
+                let (a, b, c) = (mags[k - 1], mags[k], mags[k + 1]);
+                let den = a - 2.0 * b + c;
+                let off = if den.abs() > 1e-12 { (0.5 * (a - c) / den).clamp(-0.5, 0.5) } else { 0.0 };
+                ((k as f32 + off) * bin_hz, b)
+            })
+            .collect();
+        peaks.sort_by(|x, y| y.1.total_cmp(&x.1));
+        peaks.truncate(ROUGH_PEAKS);
+        (chroma, roughness(&peaks))
     }
 }
 
@@ -267,6 +316,30 @@ mod tests {
             fx.push(chunk, |f| b.push(f));
         }
         assert_eq!(a, b);
+    }
+
+    #[test]
+    fn roughness_is_zero_for_one_tone_high_for_a_semitone_and_low_for_a_fifth() {
+        assert_eq!(roughness(&[(440.0, 1.0)]), 0.0);
+        let semitone = roughness(&[(440.0, 1.0), (466.2, 1.0)]);
+        let fifth = roughness(&[(440.0, 1.0), (660.0, 1.0)]);
+        let octave = roughness(&[(440.0, 1.0), (880.0, 1.0)]);
+        assert!(semitone > 4.0 * fifth && fifth > octave, "semitone {semitone}, fifth {fifth}, octave {octave}");
+        // Independent of loudness.
+        assert!((roughness(&[(440.0, 0.5), (466.2, 0.5)]) - roughness(&[(440.0, 2.0), (466.2, 2.0)])).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_minor_second_in_audio_reads_rougher_than_a_fifth() {
+        let sr = 22050;
+        let tone = |a: f32, b: f32| -> Vec<f32> { sine(a, sr, 1.0).iter().zip(sine(b, sr, 1.0)).map(|(x, y)| 0.3 * (x + y)).collect() };
+        let rough = |x: &[f32]| {
+            let mut v = Vec::new();
+            FrameExtractor::new(sr).push(x, |f| v.extend(f.roughness));
+            v.iter().skip(2).sum::<f32>() / (v.len() - 2) as f32
+        };
+        let (second, fifth) = (rough(&tone(440.0, 466.2)), rough(&tone(440.0, 660.0)));
+        assert!(second > 3.0 * fifth, "minor second {second}, fifth {fifth}");
     }
 
     #[test]

@@ -61,11 +61,15 @@ pub struct TrainConfig {
     pub seed: u64,
     pub epochs: usize,
     pub learning_rate: f32,
+    /// Train on the circumplex rule's grid ([`super::affect::prior_rows`]) as well as the
+    /// data, so the model follows the rule where the data set has no renderings.
+    #[serde(default)]
+    pub prior: bool,
 }
 
 impl Default for TrainConfig {
     fn default() -> Self {
-        TrainConfig { seed: 5, epochs: 2000, learning_rate: 0.05 }
+        TrainConfig { seed: 5, epochs: 2000, learning_rate: 0.05, prior: true }
     }
 }
 
@@ -134,6 +138,13 @@ impl Mlp {
 
     /// Train from scratch. Inputs are (energy, valence) in 0..1, targets class indices.
     pub fn train(data: &[([f32; 2], usize)], cfg: &TrainConfig) -> Mlp {
+        let with_prior: Vec<([f32; 2], usize)>;
+        let data = if cfg.prior {
+            with_prior = data.iter().copied().chain(super::affect::prior_rows()).collect();
+            &with_prior[..]
+        } else {
+            data
+        };
         let mut m = Mlp::init(cfg.seed);
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x5eed);
         let mut order: Vec<usize> = (0..data.len()).collect();

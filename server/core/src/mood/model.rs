@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub const MODEL_FORMAT: &str = "raybeat-mood-mlp";
-pub const MODEL_VERSION: u32 = 1;
+/// 2: inputs are the calibrated energy and valence of `affect.rs` (version 1 read the
+/// uncalibrated sums, so its weights mean nothing on the new axes).
+pub const MODEL_VERSION: u32 = 2;
 
 /// The shipped model, trained by `raybeat mood train data/mood/features.csv`.
 pub const SHIPPED_MODEL_JSON: &str = include_str!("model.json");

@@ -2,7 +2,7 @@
 //! scripts/mood/make_dataset.py) to `data/mood/features.csv` (one row of audio features,
 //! energy, valence, label and reference key per rendering).
 
-use raybeat_core::mood::affect::{energy, valence};
+use raybeat_core::mood::affect::{energy, energy_raw, valence, valence_raw};
 use raybeat_core::mood::features::Features;
 use raybeat_core::mood::song::features_of;
 use raybeat_core::{Error, Result};
@@ -67,7 +67,8 @@ pub fn read_raw_s16_stereo(path: &Path) -> Result<Vec<f32>> {
 }
 
 pub const FEATURE_HEADER: &str = "piece,split,label,energy,valence,key_ref,key_known,key_est,key_confidence,mode_margin,\
-loudness_db,dynamic_range_db,onset_rate,centroid_hz,rolloff_hz,flux,tempo_bpm,tempo_confidence,percussiveness,bpm_ref";
+loudness_db,dynamic_range_db,onset_rate,centroid_hz,rolloff_hz,flux,tempo_bpm,tempo_confidence,percussiveness,bpm_ref,\
+roughness,energy_raw,valence_raw";
 
 /// One output row for a rendering's features.
 pub fn feature_row(piece: &str, split: &str, label: &str, key_ref: &str, key_known: &str, bpm_ref: &str, f: &Features) -> String {
@@ -76,7 +77,7 @@ pub fn feature_row(piece: &str, split: &str, label: &str, key_ref: &str, key_kno
         None => ("unknown".to_string(), 0.0, 0.0),
     };
     format!(
-        "{piece},{split},{label},{:.4},{:.4},{key_ref},{key_known},{key_est},{conf:.4},{margin:.4},{:.2},{:.2},{:.3},{:.1},{:.1},{:.3},{:.1},{:.3},{:.4},{bpm_ref}",
+        "{piece},{split},{label},{:.4},{:.4},{key_ref},{key_known},{key_est},{conf:.4},{margin:.4},{:.2},{:.2},{:.3},{:.1},{:.1},{:.3},{:.1},{:.3},{:.4},{bpm_ref},{:.5},{:.5},{:.5}",
         energy(f),
         valence(f),
         f.loudness_db,
@@ -88,6 +89,9 @@ pub fn feature_row(piece: &str, split: &str, label: &str, key_ref: &str, key_kno
         f.tempo_bpm,
         f.tempo_confidence,
         f.percussiveness,
+        f.roughness,
+        energy_raw(f),
+        valence_raw(f),
     )
 }
 

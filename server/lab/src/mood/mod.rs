@@ -1,6 +1,7 @@
 //! The mood model's data and evaluation (the runtime model is `raybeat_core::mood`).
 //!
 //! * [`corpus`]    the rendered data set: features of every rendering
+//! * [`calibrate`] fitting the energy and valence calibrations on the training rows
 //! * [`dataset`]   the CSV of labelled feature rows and its fixed train/test split
 //! * [`eval`]      held-out accuracy of the MLP and the baselines, key MIREX scores
 //! * [`baselines`] logistic regression and nearest centroid, for comparison
@@ -11,6 +12,7 @@
 
 pub mod autocorr_tempo;
 pub mod baselines;
+pub mod calibrate;
 pub mod corpus;
 pub mod dataset;
 pub mod eval;

@@ -1,0 +1,73 @@
+// Screenshots of the page playing the demo song, one per mood section, for the README:
+// docs/page-screenshot.png (the happy section) and docs/page-{happy,sad,angry}.png.
+// Starts `raybeat serve` on a temporary data folder, opens the page in Debian's chromium
+// (WebGPU on SwiftShader), plays the demo muted, seeks into each section and waits for the
+// mood's blend (2-4 s) to finish before each shot.
+//   node scripts/screenshots/page_moods.mjs [--bin target/debug/raybeat] [--out docs]
+// Needs `npm run build` (web/dist) and a built binary.
+import { chromium } from 'playwright-core';
+import { spawn } from 'node:child_process';
+import { mkdtempSync, copyFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const root = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const arg = (name, dflt) => {
+  const i = process.argv.indexOf(name);
+  return i > 0 ? process.argv[i + 1] : dflt;
+};
+const bin = resolve(arg('--bin', join(root, 'target/debug/raybeat')));
+const out = resolve(arg('--out', join(root, 'docs')));
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+const server = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--data', mkdtempSync(join(tmpdir(), 'raybeat-shots-')), '--web', join(root, 'web/dist')], { stdio: ['ignore', 'pipe', 'inherit'] });
+const base = await new Promise((ok, fail) => {
+  server.stdout.on('data', (b) => {
+    const m = /http:\/\/[0-9.:]+\//.exec(b.toString());
+    if (m) ok(m[0]);
+  });
+  server.on('exit', (c) => fail(new Error(`raybeat serve exited with ${c}`)));
+});
+let browser;
+try {
+  let sections = [];
+  for (let i = 0; i < 900; i++) {
+    const s = await (await fetch(`${base}api/songs/demo`)).json();
+    if (s.status === 'ready') break;
+    await sleep(200);
+  }
+  browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    ignoreDefaultArgs: true,
+    args: ['--headless=new', '--no-sandbox', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', `--user-data-dir=${mkdtempSync(join(tmpdir(), 'raybeat-chromium-'))}`, '--remote-debugging-pipe', '--no-startup-window', '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-angle=swiftshader', '--autoplay-policy=no-user-gesture-required'],
+  });
+  const page = await browser.newPage({ viewport: { width: 960, height: 540 } });
+  page.on('console', (m) => m.type() === 'error' && console.error('page:', m.text()));
+  await page.goto(base);
+  await page.waitForFunction(() => window.raybeat?.renderer, null, { timeout: 60000 });
+  await page.evaluate(() => {
+    window.raybeat.player.audio.muted = true;
+    window.raybeat.selectSong('demo', true);
+  });
+  await page.waitForFunction(() => window.raybeat.player.audio.currentTime > 0.5, null, { timeout: 30000 });
+  // Middle of each mood section of the demo (server/core/src/audio/demo.rs).
+  sections = [['happy', 20], ['sad', 52], ['angry', 80]];
+  for (const [mood, t] of sections) {
+    await page.evaluate((t) => { window.raybeat.player.audio.currentTime = t; }, t);
+    await page.waitForFunction((m) => {
+      const rb = window.raybeat;
+      const f = rb.socket.frames.at(rb.player.displayTime())?.frame;
+      return f && f.mood.label === m && f.mood.blend >= 1;
+    }, mood, { timeout: 60000 });
+    await sleep(4000); // a few frames on SwiftShader
+    const file = join(out, `page-${mood}.png`);
+    await page.screenshot({ path: file });
+    const f = await page.evaluate(() => { const rb = window.raybeat; return rb.socket.frames.at(rb.player.displayTime()).frame; });
+    console.log(`${file}: t ${f.time.toFixed(1)} s, ${f.mood.label} config ${f.mood.config_id}, ${f.beat.bpm.toFixed(1)} BPM, scene ${f.scene}`);
+  }
+  copyFileSync(join(out, 'page-happy.png'), join(out, 'page-screenshot.png'));
+} finally {
+  await browser?.close();
+  server.kill();
+}
