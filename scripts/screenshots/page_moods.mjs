@@ -2,7 +2,8 @@
 // docs/page-screenshot.png (the happy section) and docs/page-{happy,sad,angry}.png.
 // Starts `raybeat serve` on a temporary data folder, opens the page in Debian's chromium
 // (WebGPU on SwiftShader), plays the demo muted, seeks into each section and waits for the
-// mood's blend (2-4 s) to finish before each shot.
+// mood's blend (2-4 s) to finish while playing, pauses there (SwiftShader draws about one frame a second,
+// so a playing song would move on before the shot) and waits for a few frames.
 //   node scripts/screenshots/page_moods.mjs [--bin target/debug/raybeat] [--out docs]
 // Needs `npm run build` (web/dist) and a built binary.
 import { chromium } from 'playwright-core';
@@ -51,15 +52,27 @@ try {
     window.raybeat.selectSong('demo', true);
   });
   await page.waitForFunction(() => window.raybeat.player.audio.currentTime > 0.5, null, { timeout: 30000 });
-  // Middle of each mood section of the demo (server/core/src/audio/demo.rs).
-  sections = [['happy', 20], ['sad', 52], ['angry', 80]];
+  // Well inside each mood section of the demo (server/core/src/audio/demo.rs), past the
+  // dwell and the blend of the change into it.
+  sections = [['happy', 16], ['sad', 45], ['angry', 72]];
   for (const [mood, t] of sections) {
-    await page.evaluate((t) => { window.raybeat.player.audio.currentTime = t; }, t);
-    await page.waitForFunction((m) => {
-      const rb = window.raybeat;
-      const f = rb.socket.frames.at(rb.player.displayTime())?.frame;
-      return f && f.mood.label === m && f.mood.blend >= 1;
-    }, mood, { timeout: 60000 });
+    await page.evaluate((t) => {
+      const a = window.raybeat.player.audio;
+      a.currentTime = t;
+      return a.play();
+    }, t);
+    try {
+      await page.waitForFunction((m) => {
+        const rb = window.raybeat;
+        const f = rb.socket.frames.at(rb.player.displayTime())?.frame;
+        return f && f.mood.label === m && f.mood.blend >= 1;
+      }, mood, { timeout: 60000 });
+    } catch (e) {
+      const got = await page.evaluate(() => { const rb = window.raybeat; const f = rb.socket.frames.at(rb.player.displayTime())?.frame; return { t: rb.player.audio.currentTime, d: rb.player.displayTime(), f: f && { time: f.time, label: f.mood.label, blend: f.mood.blend } }; });
+      throw new Error(`no ${mood} frame at ${t} s: ${JSON.stringify(got)}`);
+    }
+    // Pause where the section shows (frames are sent while playing; a paused page keeps its last).
+    await page.evaluate(() => window.raybeat.player.audio.pause());
     await sleep(4000); // a few frames on SwiftShader
     const file = join(out, `page-${mood}.png`);
     await page.screenshot({ path: file });

@@ -5,7 +5,7 @@
 //! loudness, brightness, attack), and [`DemoSong::sections`] says which is which, so a test
 //! can check that each one reads as intended:
 //!
-//! * **happy**, 0-29.0 s, 15 bars at 124 BPM, C major: I-V-vi-IV (C G Am F) three times, then
+//! * **happy**, 0-29.0 s, 15 bars at 124 BPM, C major: I-V-IV-V (C G F G) three times, then
 //!   I-V-I; a bell melody on the major scale over bright, harmonic-rich plucked chords and a
 //!   plucked bass, four-on-the-floor kick, claps and open hats; staccato, moderately loud
 //!   (about 7 dB under the angry part). Major + mid-fast + bright. Its last bar drops the hats
@@ -383,28 +383,30 @@ fn bell(s: &mut Studio, t0: f64, note: f64) {
     s.mix.add(t0, 0.6, 0.6, |t| 0.24 * rise(t, 0.001) * tone.step());
 }
 
-/// I, V, vi, IV of C major, voice-led around middle C, with the bass root of each.
+/// I, V, IV, V of C major, voice-led around middle C, with the bass root of each. Major
+/// chords only: with I-V-vi-IV a 10 s mood window heavy on Am-F read A minor, so the
+/// "happy" part showed angry for ten seconds.
 const HAPPY_CHORDS: [([f64; 3], f64); 4] =
-    [([60.0, 64.0, 67.0], 36.0), ([59.0, 62.0, 67.0], 43.0), ([60.0, 64.0, 69.0], 45.0), ([60.0, 65.0, 69.0], 41.0)];
+    [([60.0, 64.0, 67.0], 36.0), ([59.0, 62.0, 67.0], 43.0), ([60.0, 65.0, 69.0], 41.0), ([59.0, 62.0, 67.0], 43.0)];
 
 /// The bell melody, (eighth of the bar, MIDI note) per bar over the four chords: phrase A
 /// (arpeggios of the chord on the major scale) and phrase B (higher, stepwise).
 const HAPPY_MELODY_A: [&[(usize, f64)]; 4] = [
     &[(0, 76.0), (2, 79.0), (3, 84.0), (5, 79.0), (7, 76.0)],
     &[(0, 74.0), (2, 79.0), (3, 83.0), (5, 79.0), (7, 74.0)],
-    &[(0, 72.0), (2, 76.0), (3, 81.0), (5, 76.0), (7, 72.0)],
-    &[(0, 72.0), (2, 77.0), (3, 81.0), (5, 79.0), (6, 77.0), (7, 76.0)],
+    &[(0, 72.0), (2, 77.0), (3, 81.0), (5, 77.0), (7, 72.0)],
+    &[(0, 71.0), (2, 74.0), (3, 79.0), (5, 77.0), (6, 76.0), (7, 74.0)],
 ];
 const HAPPY_MELODY_B: [&[(usize, f64)]; 4] = [
     &[(0, 79.0), (1, 79.0), (3, 81.0), (4, 79.0), (6, 76.0)],
     &[(0, 74.0), (2, 74.0), (3, 76.0), (4, 79.0), (6, 83.0)],
-    &[(0, 84.0), (2, 83.0), (3, 81.0), (5, 79.0), (7, 76.0)],
-    &[(0, 81.0), (2, 79.0), (3, 77.0), (4, 76.0), (6, 72.0)],
+    &[(0, 84.0), (2, 81.0), (3, 77.0), (5, 81.0), (7, 77.0)],
+    &[(0, 83.0), (2, 81.0), (3, 79.0), (4, 77.0), (6, 74.0)],
 ];
 /// The last bar: up the tonic triad to the high C.
 const HAPPY_ENDING: &[(usize, f64)] = &[(0, 72.0), (1, 76.0), (2, 79.0), (3, 84.0)];
 
-/// The happy part's 15 bars, (chord, melody) each: I-V-vi-IV three times with the melody
+/// The happy part's 15 bars, (chord, melody) each: I-V-IV-V three times with the melody
 /// A A B, then I-V-I, so the part ends on the tonic.
 fn happy_plan(bar: usize) -> (usize, &'static [(usize, f64)]) {
     match bar {

@@ -45,7 +45,7 @@ pub fn palette(id: u8) -> Palette {
         // Sad, high energy: teal and indigo, a cold dark-slate fog.
         2 => (0.50, 0.70, 0.90, 1.08, [0.06, 0.09, 0.15], [0.35, 0.70, 1.0]),
         // Sad, low energy: blue and violet, desaturated, a dark blue-grey fog.
-        3 => (0.61, 0.78, 0.95, 1.05, [0.04, 0.05, 0.10], [0.40, 0.45, 0.90]),
+        3 => (0.61, 0.78, 1.05, 1.05, [0.04, 0.05, 0.10], [0.40, 0.45, 0.90]),
         // Angry, high energy: crimson and amber, hard contrast, a near-black steel fog.
         4 => (0.99, 0.09, 1.25, 1.20, [0.05, 0.05, 0.09], [1.0, 0.35, 0.10]),
         // Angry, low energy: purple and acid green, brooding.
