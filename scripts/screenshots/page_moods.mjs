@@ -32,7 +32,6 @@ const base = await new Promise((ok, fail) => {
 });
 let browser;
 try {
-  let sections = [];
   for (let i = 0; i < 900; i++) {
     const s = await (await fetch(`${base}api/songs/demo`)).json();
     if (s.status === 'ready') break;
@@ -54,7 +53,7 @@ try {
   await page.waitForFunction(() => window.raybeat.player.audio.currentTime > 0.5, null, { timeout: 30000 });
   // Well inside each mood section of the demo (server/core/src/audio/demo.rs), past the
   // dwell and the blend of the change into it.
-  sections = [['happy', 16], ['sad', 45], ['angry', 72]];
+  const sections = [['happy', 16], ['sad', 45], ['angry', 72]];
   for (const [mood, t] of sections) {
     await page.evaluate((t) => {
       const a = window.raybeat.player.audio;

@@ -104,7 +104,8 @@ fn render_given_frame(path: &Path, args: &RenderArgs) -> anyhow::Result<()> {
     let scene = if frame.scene.is_empty() { args.scene.clone() } else { frame.scene.clone() };
     let def = catalog().require(&scene)?;
     let (w, h) = parse_size(&args.size, "--size", MAX_SIZE, MAX_SIZE)?;
-    let Output::Png(out) = classify(args.out.as_deref().unwrap_or(Path::new("")))? else {
+    let out = args.out.as_deref().ok_or_else(|| Error::bad_input("--out", "--frame needs --out frame.png"))?;
+    let Output::Png(out) = classify(out)? else {
         return Err(Error::bad_input("--out", "--frame renders one PNG").into());
     };
     let opts = RenderOptions { cone: !args.no_cone, ..Default::default() };

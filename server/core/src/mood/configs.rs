@@ -68,7 +68,7 @@ pub fn configuration(id: u8) -> Visual {
     Visual {
         color_shift: shift,
         channels: ch,
-        palette: palette(id.min(CONFIG_COUNT - 1)),
+        palette: palette(id),
         fog,
         flight,
         exposure,
