@@ -20,10 +20,12 @@ pub mod rig;
 pub mod scene;
 pub mod signal;
 pub mod size;
+pub mod song_analysis;
 
 pub use error::{Error, Result};
 pub use frame::ParamFrame;
 pub use pipeline::{analyze_song, LivePipeline, SongData};
+pub use song_analysis::{SongAnalyzer, SongSummary};
 
 /// The source tree this build came from: the workspace root, two folders above each crate.
 /// `rtl/`, `shaders/` and `web/` are looked for there when no setting names them.

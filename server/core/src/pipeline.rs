@@ -59,8 +59,28 @@ impl LivePipeline {
             if s.is_finite() { s } else { 0.0 }
         }));
         self.carry.drain(..whole);
+        self.step_mood(&mut frames);
+        frames
+    }
+
+    /// The frames still inside the analyzer at the end of the input (its look-ahead),
+    /// mood applied: with [`push`](Self::push), every frame [`frames_with_mood`] makes.
+    pub fn finish(&mut self) -> Vec<ParamFrame> {
+        let mut frames = self.analyzer.finish();
+        self.step_mood(&mut frames);
+        frames
+    }
+
+    /// Beat times the analyzer placed since the last call.
+    pub fn take_beats(&mut self) -> Vec<f64> {
+        self.analyzer.take_beats()
+    }
+
+    /// Steps the mood tracker over new frames: each frame's tempo, then the audio up to the
+    /// frame's end (what has arrived of it), then the mood read.
+    fn step_mood(&mut self, frames: &mut [ParamFrame]) {
         let mut used = 0usize;
-        for f in &mut frames {
+        for f in frames.iter_mut() {
             self.frames_done += 1;
             let end = frame_end(self.frames_done, self.sample_rate, self.fps);
             let take = (end.saturating_sub(self.mono_fed) as usize).min(self.pending.len() - used);
@@ -71,7 +91,6 @@ impl LivePipeline {
             self.mood.apply(f);
         }
         self.pending.drain(..used);
-        frames
     }
 
     pub fn set_lock_bpm(&mut self, bpm: Option<f32>) {

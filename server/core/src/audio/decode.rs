@@ -247,20 +247,7 @@ pub fn decode_file(path: &Path) -> Result<DecodedAudio> {
 /// Decodes a file, streaming it from disk (never read whole into memory), within `limits`.
 pub fn decode_file_limited(path: &Path, limits: &DecodeLimits) -> Result<Decoded> {
     let what = path.display().to_string();
-    let file = match std::fs::File::open(path) {
-        Ok(f) => f,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(Error::bad_input(what, "file not found"));
-        }
-        Err(e) => return Err(Error::user_file(path, e)),
-    };
-    let meta = file.metadata().map_err(|e| Error::user_file(path, e))?;
-    if meta.is_dir() {
-        return Err(Error::bad_input(what, "is a directory"));
-    }
-    if meta.len() == 0 {
-        return Err(Error::bad_input(what, "file is empty"));
-    }
+    let file = open_audio_file(path)?;
     let ext = path.extension().and_then(|e| e.to_str());
     decode_source(Box::new(file), ext, &what, limits, None).map(|(d, _)| d)
 }
@@ -301,8 +288,8 @@ pub fn decode_bytes(bytes: Vec<u8>, name_hint: Option<&str>) -> Result<DecodedAu
     decode_source(Box::new(std::io::Cursor::new(bytes)), ext, &what, &DecodeLimits::NONE, None).map(|(d, _)| d.audio)
 }
 
-/// Decodes `source` within `limits`, all of it or (with `max_packets`) its first packets;
-/// also returns the length in sample frames the header states, if it does.
+/// Decodes `source` within `limits`, all of it or (with `max_packets`) its first packets,
+/// into memory; also returns the length in sample frames the header states, if it does.
 fn decode_source(
     source: Box<dyn symphonia::core::io::MediaSource>,
     ext: Option<&str>,
@@ -310,13 +297,152 @@ fn decode_source(
     limits: &DecodeLimits,
     max_packets: Option<usize>,
 ) -> Result<(Decoded, Option<u64>)> {
+    let mut out: Vec<f32> = Vec::new();
+    let stated = std::cell::Cell::new(None);
+    let end = decode_stream(source, ext, what, limits, max_packets, &mut |h| stated.set(h.stated_frames.map(|n| (n, h.channels))), &mut |c| {
+        // The header's length was checked against the limits; when it fits it is reserved
+        // at once (growing by doubling would briefly hold 1.5x the audio). A header that
+        // understates is caught by the same check on the decoded count.
+        if let (0, Some((n, ch)), None) = (out.capacity(), stated.get(), max_packets) {
+            out.reserve_exact((n as usize).saturating_mul(ch.max(c.channels) as usize));
+        }
+        out.extend_from_slice(c.samples);
+        Ok(())
+    })?;
+    out.shrink_to_fit();
+    let audio = DecodedAudio { sample_rate: end.sample_rate, channels: end.channels, interleaved: out };
+    audio.validate(what)?;
+    Ok((Decoded { audio, container: end.container }, end.stated_frames))
+}
+
+/// What a stream's header says, before any packet is decoded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StreamHeader {
+    pub container: Container,
+    /// Length in sample frames, when the header states it (already checked against the limits).
+    pub stated_frames: Option<u64>,
+    /// 0 when the header does not say (the first packet will).
+    pub sample_rate: u32,
+    pub channels: u16,
+    pub tags: Tags,
+}
+
+/// The song's own description of itself, from the file's tags (ID3, Vorbis comments, RIFF INFO).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Tags {
+    pub title: Option<String>,
+    pub artist: Option<String>,
+    pub album: Option<String>,
+    pub track: Option<u32>,
+}
+
+/// The longest tag value kept (a hostile file may carry megabytes in a title).
+const MAX_TAG_CHARS: usize = 200;
+
+impl Tags {
+    fn from_reader(format: &mut dyn symphonia::core::formats::FormatReader) -> Tags {
+        use symphonia::core::meta::StandardTag as S;
+        let mut tags = Tags::default();
+        let mut meta = format.metadata();
+        meta.skip_to_latest();
+        let Some(rev) = meta.current() else { return tags };
+        let text = |s: &str| {
+            let t: String = s.trim().chars().filter(|c| !c.is_control()).take(MAX_TAG_CHARS).collect();
+            (!t.is_empty()).then_some(t)
+        };
+        for tag in rev.media.tags.iter().chain(rev.per_track.iter().flat_map(|t| t.metadata.tags.iter())) {
+            match &tag.std {
+                Some(S::TrackTitle(s)) if tags.title.is_none() => tags.title = text(s),
+                Some(S::Artist(s)) if tags.artist.is_none() => tags.artist = text(s),
+                Some(S::AlbumArtist(s)) if tags.artist.is_none() => tags.artist = text(s),
+                Some(S::Album(s)) if tags.album.is_none() => tags.album = text(s),
+                Some(S::TrackNumber(n)) if tags.track.is_none() => tags.track = u32::try_from(*n).ok(),
+                _ => {}
+            }
+        }
+        tags
+    }
+}
+
+/// A decoded packet's samples, interleaved, finite (non-finite values are zeroed).
+pub struct Chunk<'a> {
+    pub sample_rate: u32,
+    pub channels: u16,
+    pub samples: &'a [f32],
+}
+
+/// How a stream ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StreamEnd {
+    pub container: Container,
+    pub sample_rate: u32,
+    pub channels: u16,
+    /// Sample frames decoded.
+    pub frames: u64,
+    pub stated_frames: Option<u64>,
+    pub tags: Tags,
+}
+
+impl StreamEnd {
+    pub fn duration_s(&self) -> f64 {
+        if self.sample_rate == 0 { 0.0 } else { self.frames as f64 / self.sample_rate as f64 }
+    }
+}
+
+/// Decodes a file packet by packet, handing each packet's samples to `sink` as it goes: the
+/// memory held is one packet, whatever the song's length (the analysis of a library song
+/// runs this way). `on_header` sees the header first. `sink` may stop the decode by
+/// returning an error (a song deleted while it was analysed), which is passed on.
+pub fn stream_file(
+    path: &Path,
+    limits: &DecodeLimits,
+    on_header: &mut dyn FnMut(&StreamHeader),
+    sink: &mut dyn FnMut(Chunk<'_>) -> Result<()>,
+) -> Result<StreamEnd> {
+    let what = path.display().to_string();
+    let file = open_audio_file(path)?;
+    let ext = path.extension().and_then(|e| e.to_str());
+    decode_stream(Box::new(file), ext, &what, limits, None, on_header, sink)
+}
+
+/// Opens a file to decode, with the errors a user understands (missing, a folder, empty).
+fn open_audio_file(path: &Path) -> Result<std::fs::File> {
+    let what = path.display().to_string();
+    let file = match std::fs::File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(Error::bad_input(what, "file not found"));
+        }
+        Err(e) => return Err(Error::user_file(path, e)),
+    };
+    let meta = file.metadata().map_err(|e| Error::user_file(path, e))?;
+    if meta.is_dir() {
+        return Err(Error::bad_input(what, "is a directory"));
+    }
+    if meta.len() == 0 {
+        return Err(Error::bad_input(what, "file is empty"));
+    }
+    Ok(file)
+}
+
+/// The decode loop under every entry point: probe, header checks, then packets to `sink`.
+fn decode_stream(
+    source: Box<dyn symphonia::core::io::MediaSource>,
+    ext: Option<&str>,
+    what: &str,
+    limits: &DecodeLimits,
+    max_packets: Option<usize>,
+    on_header: &mut dyn FnMut(&StreamHeader),
+    sink: &mut dyn FnMut(Chunk<'_>) -> Result<()>,
+) -> Result<StreamEnd> {
     let mut hint = Hint::new();
     if let Some(e) = ext {
         hint.with_extension(e);
     }
     let mss = MediaSourceStream::new(source, Default::default());
+    let meta_opts = MetadataOptions::default();
     let mut format = symphonia::default::get_probe()
-        .probe(&hint, mss, FormatOptions::default(), MetadataOptions::default())
+        .probe(&hint, mss, FormatOptions::default(), meta_opts)
         .map_err(|e| Error::bad_input(what, format!("not a recognised audio file ({})", describe(&e))))?;
     let short_name = format.format_info().short_name;
     let container = Container::from_short_name(short_name)
@@ -338,19 +464,17 @@ fn decode_source(
 
     let mut rate = params.sample_rate.unwrap_or(0);
     let mut channels = params.channels.as_ref().map(|c| c.count() as u16).unwrap_or(0);
-    let mut out: Vec<f32> = Vec::new();
-    // The header's length is checked before decoding and, when it fits, reserved at once
-    // (growing by doubling would briefly hold 1.5x the audio). A header that understates
-    // is caught by the same check on the decoded count below.
+    // The header's length is checked before decoding, so a file that states ten hours is
+    // refused before a sample is decoded.
     if let (Some(n), true) = (stated_frames, rate > 0 && channels > 0) {
         limits.check(what, n, rate, channels, "the header says it is")?;
-        if max_packets.is_none() {
-            out.reserve_exact((n as usize).saturating_mul(channels as usize));
-        }
     }
+    let tags = Tags::from_reader(format.as_mut());
+    on_header(&StreamHeader { container, stated_frames, sample_rate: rate, channels, tags: tags.clone() });
     let mut scratch: Vec<f32> = Vec::new();
     let mut decode_errors = 0usize;
     let mut packets_ok = 0usize;
+    let mut frames: u64 = 0;
     while max_packets.is_none_or(|m| packets_ok < m) {
         let packet = match format.next_packet() {
             Ok(Some(p)) => p,
@@ -379,11 +503,21 @@ fn decode_source(
                 if ch == 0 || ch > MAX_CHANNELS {
                     return Err(Error::bad_input(what, format!("{ch} channels (supported: 1-{MAX_CHANNELS})")));
                 }
+                if packets_ok == 0 {
+                    validate_format(what, rate, ch)?;
+                }
                 buf.copy_to_vec_interleaved(&mut scratch);
-                let frames_after = (out.len() + scratch.len()) as u64 / ch as u64;
+                let frames_after = frames + scratch.len() as u64 / ch as u64;
                 limits.check(what, frames_after, rate, ch, "decoding found it at least")?;
-                out.extend_from_slice(&scratch);
+                // Decoders can emit non-finite floats for corrupt float WAVs.
+                for s in scratch.iter_mut() {
+                    if !s.is_finite() {
+                        *s = 0.0;
+                    }
+                }
+                frames = frames_after;
                 packets_ok += 1;
+                sink(Chunk { sample_rate: rate, channels: ch, samples: &scratch })?;
             }
             // Corrupt packets are skipped, as players do; too many means it isn't this codec.
             Err(SymError::DecodeError(_)) | Err(SymError::IoError(_)) => {
@@ -396,16 +530,10 @@ fn decode_source(
         }
     }
     validate_format(what, rate, channels)?;
-    // Decoders can emit non-finite floats for corrupt float WAVs: sanitise once here too.
-    for s in out.iter_mut() {
-        if !s.is_finite() {
-            *s = 0.0;
-        }
+    if frames == 0 {
+        return Err(Error::bad_input(what, "contains no audio samples (zero-length)"));
     }
-    out.shrink_to_fit();
-    let audio = DecodedAudio { sample_rate: rate, channels, interleaved: out };
-    audio.validate(what)?;
-    Ok((Decoded { audio, container }, stated_frames))
+    Ok(StreamEnd { container, sample_rate: rate, channels, frames, stated_frames, tags })
 }
 
 fn describe(e: &SymError) -> String {

@@ -100,7 +100,17 @@ fn check_input(mono: &[f32], sample_rate: u32) -> Result<()> {
 pub fn mood_with_tempo(mono: &[f32], sample_rate: u32, model: &Mlp, tempo: &[TempoReading], tempo_fps: f32) -> Result<SongMood> {
     check_input(mono, sample_rate)?;
     let (frames, fr) = frames_of(mono, sample_rate);
-    let song = summarize(&frames, fr, window_tempo(tempo));
+    mood_from_frames(&frames, fr, model, tempo, tempo_fps)
+}
+
+/// Mood of a song from its frame features (a [`FrameExtractor`] run over it as it was
+/// decoded, at `fr` frames per second) and its Analyzer tempo readings: what
+/// [`mood_with_tempo`] computes, without the song's samples in memory.
+pub fn mood_from_frames(frames: &[FrameFeatures], fr: f32, model: &Mlp, tempo: &[TempoReading], tempo_fps: f32) -> Result<SongMood> {
+    if (frames.len() as f32) < 2.0 * fr {
+        return Err(Error::bad_input("audio", format!("{:.2} s of audio is too short for mood analysis (need at least 2 s)", frames.len() as f32 / fr)));
+    }
+    let song = summarize(frames, fr, window_tempo(tempo));
     let whole = section(&song, model, 0.0, song.seconds);
     let per = (SECTION_S * fr).round() as usize;
     let mut timeline = Vec::new();

@@ -1,0 +1,166 @@
+//! A whole song analysed as it is decoded: [`SongAnalyzer`] takes the decoder's packets
+//! one at a time and hands each finished frame on, so memory holds a packet, the analysers'
+//! state and the song-level lists, never the song's samples or its frames. It makes exactly
+//! what [`crate::analyze_song`] makes from the whole decoded song (frames, beat, downbeat
+//! and onset lists, tempo, mood); tests/integration/pipeline/stream.rs checks that.
+
+use crate::audio::analyzer::{trim_beats_after_the_music, AnalyzerConfig};
+use crate::frame::ParamFrame;
+use crate::mood::frames::{FrameExtractor, FrameFeatures};
+use crate::mood::window_tempo::TempoReading;
+use crate::mood::SongMood;
+use crate::pipeline::LivePipeline;
+use crate::Result;
+use serde::{Deserialize, Serialize};
+
+/// The song-level results of an analysis (the frames went to the caller's sink).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SongSummary {
+    /// Beat times up to the end of the music (see [`trim_beats_after_the_music`]).
+    pub beats: Vec<f64>,
+    pub downbeats: Vec<f64>,
+    pub onsets: Vec<f64>,
+    /// 60 / median inter-beat interval (the last estimate when under 2 beats).
+    pub tempo_bpm: f32,
+    /// Median tempo confidence over the frames that had an estimate.
+    pub confidence: f32,
+    pub duration_s: f64,
+    pub sample_rate: u32,
+    pub channels: u16,
+    /// None when the song is under the 2 s mood analysis needs.
+    pub mood: Option<SongMood>,
+    /// Frames made.
+    pub frames: u64,
+}
+
+/// Streaming whole-song analysis; see the module comment.
+pub struct SongAnalyzer {
+    live: LivePipeline,
+    fps: f32,
+    channels: usize,
+    sample_rate: u32,
+    /// Song mood: frame features of the mono mix, and each frame's tempo reading.
+    extractor: FrameExtractor,
+    mood_frames: Vec<FrameFeatures>,
+    tempo: Vec<TempoReading>,
+    /// Interleaved samples of an incomplete sample frame, for the next push.
+    carry: Vec<f32>,
+    mono: Vec<f32>,
+    mono_len: u64,
+    beats: Vec<f64>,
+    onsets: Vec<f64>,
+    /// Indices (into `beats`, before trimming) of the beats the tracker put at a bar start.
+    downbeat_beats: Vec<usize>,
+    confidences: Vec<f32>,
+    last_bpm: Option<f32>,
+    frames: u64,
+}
+
+impl SongAnalyzer {
+    pub fn new(sample_rate: u32, channels: u16, cfg: &AnalyzerConfig) -> Result<Self> {
+        Ok(SongAnalyzer {
+            live: LivePipeline::new(sample_rate, channels, cfg.clone())?,
+            fps: cfg.fps,
+            channels: channels.max(1) as usize,
+            sample_rate,
+            extractor: FrameExtractor::new(sample_rate),
+            mood_frames: Vec::new(),
+            tempo: Vec::new(),
+            carry: Vec::new(),
+            mono: Vec::new(),
+            mono_len: 0,
+            beats: Vec::new(),
+            onsets: Vec::new(),
+            downbeat_beats: Vec::new(),
+            confidences: Vec::new(),
+            last_bpm: None,
+            frames: 0,
+        })
+    }
+
+    pub fn sample_rate(&self) -> u32 {
+        self.sample_rate
+    }
+
+    /// Song seconds analysed so far.
+    pub fn seconds(&self) -> f64 {
+        self.mono_len as f64 / self.sample_rate.max(1) as f64
+    }
+
+    /// Analyses the next interleaved samples (any chunk size); each frame they complete goes
+    /// to `out`, in order.
+    pub fn push(&mut self, interleaved: &[f32], out: &mut dyn FnMut(ParamFrame)) {
+        let frames = self.live.push(interleaved);
+        self.mix_to_mono(interleaved);
+        self.collect(frames, out);
+    }
+
+    /// Ends the song: the last frames go to `out`, and the song-level results come back.
+    pub fn finish(mut self, out: &mut dyn FnMut(ParamFrame)) -> SongSummary {
+        let frames = self.live.finish();
+        self.collect(frames, out);
+        let mut beats = std::mem::take(&mut self.beats);
+        trim_beats_after_the_music(&mut beats, &self.onsets);
+        let downbeats: Vec<f64> = self.downbeat_beats.iter().filter_map(|&i| beats.get(i).copied()).collect();
+        let mut ibis: Vec<f64> = beats.windows(2).map(|w| w[1] - w[0]).collect();
+        let tempo_bpm = if ibis.is_empty() {
+            self.last_bpm.unwrap_or(120.0)
+        } else {
+            ibis.sort_by(|a, b| a.total_cmp(b));
+            (60.0 / ibis[ibis.len() / 2]) as f32
+        };
+        self.confidences.sort_by(|a, b| a.total_cmp(b));
+        let confidence = self.confidences.get(self.confidences.len() / 2).copied().unwrap_or(0.0);
+        // Mood needs 2 s of audio, as [`crate::mood::song::mood_with_tempo`] checks.
+        let mood = if self.mono_len >= (self.sample_rate as f32 * 2.0) as u64 {
+            let model = &crate::mood::model::ModelFile::shipped().weights;
+            crate::mood::song::mood_from_frames(&self.mood_frames, self.extractor.frame_rate(), model, &self.tempo, self.fps).ok()
+        } else {
+            None
+        };
+        let duration_s = self.seconds();
+        SongSummary {
+            beats,
+            downbeats,
+            onsets: self.onsets,
+            tempo_bpm,
+            confidence,
+            duration_s,
+            sample_rate: self.sample_rate,
+            channels: self.channels as u16,
+            mood,
+            frames: self.frames,
+        }
+    }
+
+    /// The mono mix the song mood reads (whole sample frames; a split one waits in `carry`).
+    fn mix_to_mono(&mut self, interleaved: &[f32]) {
+        let (c, inv) = (self.channels, 1.0 / self.channels as f32);
+        self.carry.extend_from_slice(interleaved);
+        let whole = self.carry.len() / c * c;
+        self.mono.clear();
+        self.mono.extend(self.carry[..whole].chunks_exact(c).map(|f| f.iter().sum::<f32>() * inv));
+        self.carry.drain(..whole);
+        self.mono_len += self.mono.len() as u64;
+        let mood_frames = &mut self.mood_frames;
+        self.extractor.push(&self.mono, |f| mood_frames.push(f));
+    }
+
+    /// Records what the song-level results need from each frame, then hands it on.
+    fn collect(&mut self, frames: Vec<ParamFrame>, out: &mut dyn FnMut(ParamFrame)) {
+        self.beats.extend(self.live.take_beats());
+        for f in frames {
+            self.onsets.extend_from_slice(&f.onset_times);
+            if f.beat.on_beat && f.beat.index >= 0 && (4.0 * f.beat.bar_phase + 1e-4).floor() == 0.0 {
+                self.downbeat_beats.push(f.beat.index as usize);
+            }
+            if f.beat.confidence > 0.0 {
+                self.confidences.push(f.beat.confidence);
+            }
+            self.last_bpm = Some(f.beat.bpm);
+            self.tempo.push(TempoReading::of(&f));
+            self.frames += 1;
+            out(f);
+        }
+    }
+}
