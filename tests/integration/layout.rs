@@ -10,9 +10,10 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("raybeat-core", &[]),
     ("raybeat-render", &["raybeat-core"]),
     ("raybeat-fpga", &["raybeat-core"]),
-    ("raybeat-api", &["raybeat-core", "raybeat-render", "raybeat-fpga"]),
-    ("raybeat-lab", &["raybeat-core", "raybeat-render", "raybeat-fpga", "raybeat-api"]),
-    ("raybeat", &["raybeat-core", "raybeat-render", "raybeat-fpga", "raybeat-api", "raybeat-lab"]),
+    ("raybeat-store", &["raybeat-core"]),
+    ("raybeat-api", &["raybeat-core", "raybeat-render", "raybeat-fpga", "raybeat-store"]),
+    ("raybeat-lab", &["raybeat-core", "raybeat-render", "raybeat-fpga", "raybeat-store", "raybeat-api"]),
+    ("raybeat", &["raybeat-core", "raybeat-render", "raybeat-fpga", "raybeat-store", "raybeat-api", "raybeat-lab"]),
 ];
 
 fn workspace_graph() -> BTreeMap<String, BTreeSet<String>> {
@@ -53,7 +54,7 @@ fn workspace_dependencies_point_one_way_and_no_runtime_crate_uses_the_lab() {
             assert!(allowed[krate.as_str()].contains(d.as_str()), "{krate} depends on {d}, against the rule in docs/architecture.md");
         }
     }
-    for runtime in ["raybeat-core", "raybeat-render", "raybeat-fpga", "raybeat-api"] {
+    for runtime in ["raybeat-core", "raybeat-render", "raybeat-fpga", "raybeat-store", "raybeat-api"] {
         assert!(!graph[runtime].contains("raybeat-lab"), "{runtime} uses the lab crate");
     }
 }

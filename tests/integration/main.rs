@@ -5,6 +5,7 @@ mod api;
 mod audio;
 mod fpga;
 mod layout;
+mod library;
 mod mood;
 mod pipeline;
 mod render;

@@ -18,13 +18,13 @@ mod songs;
 mod ws;
 
 pub use error::{ApiError, ErrorBody};
-pub use library::{SongInfo, SongKind, SongStatus};
+pub use library::{LibraryStatusJson, SongDetail, SongInfo, SongKind, SongPage};
+pub use raybeat_store::{Library, Status as SongStatus};
 
 use raybeat_core::frame::ParamFrame;
 use axum::extract::{DefaultBodyLimit, State};
 use axum::response::{Html, IntoResponse};
 use axum::{Json, Router};
-use library::{Library, LibraryConfig};
 use params::{ParamsStore, ParamsView};
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -35,9 +35,9 @@ use tokio::sync::{broadcast, watch};
 #[derive(Debug, Clone)]
 pub struct ServerConfig {
     pub addr: SocketAddr,
-    /// Songs picked up at start-up (not recursive).
+    /// The music folder: scanned at start-up (recursively), watched while the server runs.
     pub music_dir: Option<PathBuf>,
-    /// Where uploads, the demo song's WAV and `params.json` live.
+    /// Where the library database, uploads, the demo song's WAV and `params.json` live.
     pub data_dir: PathBuf,
     /// The built page (`npm run build` writes `web/dist`).
     pub web_dir: PathBuf,
@@ -66,7 +66,7 @@ impl ServerConfig {
             web_dir: PathBuf::from("web/dist"),
             max_upload_bytes: 200 * 1024 * 1024,
             limits: raybeat_core::audio::decode::DecodeLimits::server_default(),
-            analysis_workers: library::default_workers(),
+            analysis_workers: raybeat_store::default_workers(),
             access: security::Access::for_addr(addr, None),
             net: net::NetLimits::default(),
             lead_s: 0.05,
@@ -96,31 +96,49 @@ impl AppState {
             Some(p) => ParamsStore::load(p)?,
             None => ParamsStore::new_default(),
         };
-        let uploads = config.data_dir.join("uploads");
-        let mut lib_cfg = LibraryConfig::new(raybeat_core::audio::analyzer::AnalyzerConfig::default());
-        lib_cfg.limits = config.limits;
-        lib_cfg.workers = config.analysis_workers;
-        let library = Library::new(uploads.clone(), lib_cfg);
+        let mut store_cfg = raybeat_store::StoreConfig::new(config.data_dir.clone(), raybeat_core::audio::analyzer::AnalyzerConfig::default());
+        store_cfg.limits = config.limits;
+        store_cfg.workers = config.analysis_workers;
+        let uploads = store_cfg.uploads_dir.clone();
         // An upload cut off by a crash or kill -9 leaves its temporary file: nothing refers to it.
         library::remove_stale_incoming(&uploads);
-
+        let library = Library::open(store_cfg)?;
         let demo = raybeat_core::audio::demo::demo_song();
-        let demo_path = config.data_dir.join("demo.wav");
-        std::fs::write(&demo_path, raybeat_core::audio::decode::encode_wav_i16(&demo.audio)).map_err(|e| raybeat_core::Error::io(&demo_path, e))?;
-        library.add_decoded("demo", "raybeat demo", SongKind::Demo, demo_path, demo.audio.clone());
-
-        if let Some(dir) = &config.music_dir {
-            library.scan_dir(dir, SongKind::Library)?;
-        }
-        if uploads.is_dir() {
-            library.scan_dir(&uploads, SongKind::Upload)?;
-        }
+        library.add_demo("demo", "raybeat demo", demo.audio.clone(), config.data_dir.join("demo.wav"))?;
+        // Every stored song is served at once; the folders are compared with the store in
+        // the background (a stat per unchanged file), then the music folder is watched.
+        start_scans(&library, config.music_dir.clone(), uploads);
         let (params_tx, _) = broadcast::channel(64);
         let (latest, _) = watch::channel(Arc::new(ParamFrame::silent(0.0)));
         let fpga = Arc::new(raybeat_fpga::FpgaService::new(config.data_dir.join("fpga-models")));
         spawn_fpga_reaper(Arc::downgrade(&fpga));
         Ok(AppState { config: Arc::new(config), library, params: Arc::new(RwLock::new(params)), params_tx, latest_frame: Arc::new(latest), fpga })
     }
+}
+
+/// Scans the uploads and music folders into the library on a thread of their own, then
+/// watches the music folder.
+fn start_scans(library: &Arc<Library>, music: Option<PathBuf>, uploads: PathBuf) {
+    let weak = Arc::downgrade(library);
+    let _ = std::thread::Builder::new().name("library-scan".into()).spawn(move || {
+        if uploads.is_dir() {
+            if let Some(lib) = weak.upgrade() {
+                if let Err(e) = raybeat_store::scan(&lib, &uploads, SongKind::Upload) {
+                    tracing::warn!("scan of {} failed: {e}", uploads.display());
+                }
+            }
+        }
+        let Some(dir) = music else { return };
+        if let Some(lib) = weak.upgrade() {
+            match raybeat_store::scan(&lib, &dir, SongKind::Library) {
+                Ok(r) => tracing::info!("{}: {} audio files, {} new, {} changed, {} gone", dir.display(), r.files, r.added, r.changed, r.removed),
+                Err(e) => tracing::warn!("scan of {} failed: {e}", dir.display()),
+            }
+        }
+        if let Err(e) = raybeat_store::watch::watch(weak, dir.clone()) {
+            tracing::warn!("cannot watch {} ({e}): changes need POST /api/library/rescan", dir.display());
+        }
+    });
 }
 
 /// A model nobody rendered with for this long is stopped (its process and memory freed).
@@ -154,6 +172,8 @@ routes! {
     get "/api/songs/{id}" => songs::get_song,
     delete "/api/songs/{id}" => songs::delete_song,
     get "/api/songs/{id}/audio" => songs::song_audio,
+    get "/api/library" => songs::library_status,
+    post "/api/library/rescan" => songs::rescan,
     get "/api/scenes" => scenes,
     get "/api/params" => params::get_params,
     put "/api/params" => params::put_params,

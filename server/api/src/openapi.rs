@@ -13,6 +13,8 @@ use utoipa::OpenApi;
         super::songs::get_song,
         super::songs::delete_song,
         super::songs::song_audio,
+        super::songs::library_status,
+        super::songs::rescan,
         super::scenes,
         super::params::get_params,
         super::params::put_params,
@@ -22,7 +24,7 @@ use utoipa::OpenApi;
         super::fpga_scenes,
         super::fpga_socket,
     ),
-    components(schemas(super::library::SongInfo, super::library::SongKind, super::params::ParamsView, super::params::ParamsPut, super::params::ParamsPatch, super::params::SceneSettings, super::error::ErrorBody))
+    components(schemas(super::library::SongInfo, super::library::SongDetail, super::library::SongPage, super::library::LibraryStatusJson, super::params::ParamsView, super::params::ParamsPut, super::params::ParamsPatch, super::params::SceneSettings, super::error::ErrorBody))
 )]
 pub struct ApiDoc;
 

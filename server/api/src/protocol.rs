@@ -54,7 +54,10 @@ pub enum ServerMsg<'a> {
         frame: &'a ParamFrame,
     },
     ParamsChanged { params: &'a super::params::ParamsView },
+    /// A song's analysis moved on (`status`: queued, analyzing, ready, failed).
     AnalysisProgress { song: &'a str, progress: f32, status: &'a str },
+    /// The library's counts, at most twice a second while they change.
+    Library { library: &'a super::library::LibraryStatusJson },
     Error { code: &'a str, message: &'a str },
 }
 
@@ -72,7 +75,7 @@ mod tests {
     /// The page's WebSocket messages and the REST bodies they share (ts-rs); ParamFrame and
     /// Mapping come from the core crate's generated file.
     fn protocol_typescript() -> String {
-        use super::super::library::{SongInfo, SongKind};
+        use super::super::library::{LibraryStatusJson, SongInfo, SongPage};
         use super::super::params::{ParamsPatch, ParamsView};
         use ts_rs::{Config, TS};
         fn decl<T: TS>(cfg: &Config) -> String {
@@ -89,8 +92,9 @@ mod tests {
             decl::<ServerMsg<'static>>(&cfg),
             decl::<ParamsView>(&cfg),
             decl::<ParamsPatch>(&cfg),
-            decl::<SongKind>(&cfg),
             decl::<SongInfo>(&cfg),
+            decl::<LibraryStatusJson>(&cfg),
+            decl::<SongPage>(&cfg),
         ])
     }
 

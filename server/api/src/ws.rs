@@ -13,7 +13,8 @@
 //! the last report with a monotonic clock and re-anchors on every report, so the song clock
 //! is the audio's and never a sum of frame deltas.
 
-use super::library::SongStatus;
+use super::library::LibraryStatusJson;
+use raybeat_store::FrameCursor;
 use super::params::ParamsView;
 use super::protocol::{ClientMsg, ServerMsg, PROTOCOL_VERSION};
 use super::AppState;
@@ -70,7 +71,8 @@ impl Outbox {
 
 enum Mode {
     Idle,
-    Song { id: String, anchor_t: f64, anchor_at: Instant, playing: bool },
+    /// `cursor`: the song's frames once it has some (stored, or its analysis in progress).
+    Song { id: String, anchor_t: f64, anchor_at: Instant, playing: bool, cursor: Option<FrameCursor> },
     Live { pipeline: Box<LivePipeline>, latest: Option<ParamFrame> },
 }
 
@@ -82,6 +84,31 @@ struct Session {
     may_change: bool,
     ctl: Outbox,
     frames: watch::Sender<Option<Utf8Bytes>>,
+}
+
+/// How often a session hears the library's counts while they change.
+const LIBRARY_EVERY: Duration = Duration::from_millis(500);
+/// Most `analysis_progress` messages a second about songs other than the session's own.
+const OTHER_PROGRESS_PER_S: u32 = 20;
+
+/// At most `per_s` events in each second.
+struct RateLimit {
+    per_s: u32,
+    window: Instant,
+    used: u32,
+}
+
+impl RateLimit {
+    fn new(per_s: u32) -> Self {
+        RateLimit { per_s, window: Instant::now(), used: 0 }
+    }
+    fn allow(&mut self) -> bool {
+        if self.window.elapsed() >= Duration::from_secs(1) {
+            (self.window, self.used) = (Instant::now(), 0);
+        }
+        self.used += 1;
+        self.used <= self.per_s
+    }
 }
 
 fn now_ms() -> f64 {
@@ -119,7 +146,7 @@ impl Session {
 
     fn song_position(&self) -> Option<(String, f64, bool)> {
         match &self.mode {
-            Mode::Song { id, anchor_t, anchor_at, playing } => {
+            Mode::Song { id, anchor_t, anchor_at, playing, .. } => {
                 let t = if *playing { anchor_t + anchor_at.elapsed().as_secs_f64() } else { *anchor_t };
                 Some((id.clone(), t, *playing))
             }
@@ -129,7 +156,7 @@ impl Session {
 
     /// One tick: the frame for the current song time plus the lead, rig applied.
     fn tick(&mut self) {
-        let fps = self.st.library.cfg.fps;
+        let fps = self.st.library.cfg.analyzer.fps;
         let (song, mut frame, playing) = match &mut self.mode {
             Mode::Idle => return,
             Mode::Live { latest, .. } => match latest.take() {
@@ -139,9 +166,15 @@ impl Session {
             Mode::Song { .. } => {
                 let (id, t, playing) = self.song_position().expect("song mode");
                 let t = t + self.st.config.lead_s;
-                let frame = match self.st.library.data(&id) {
-                    Some(SongStatus::Ready(data)) => data.frame_at(t, fps).cloned().unwrap_or_else(|| ParamFrame::silent(t)),
-                    _ => {
+                let library = &self.st.library;
+                let Mode::Song { cursor, .. } = &mut self.mode else { return };
+                if cursor.is_none() {
+                    *cursor = library.frames(&id);
+                }
+                let frame = match cursor.as_mut().and_then(|c| c.frame_at(t, fps)) {
+                    Some(f) => f,
+                    // Not analysed this far yet (or not at all): silence at the right index.
+                    None => {
                         let mut f = ParamFrame::silent(t);
                         f.index = (t.max(0.0) * fps as f64) as u64;
                         f.time = f.index as f64 / fps as f64;
@@ -172,21 +205,22 @@ impl Session {
                 if v != PROTOCOL_VERSION {
                     self.error("version", &format!("server speaks protocol {PROTOCOL_VERSION}, client sent {v}"));
                 }
-                self.send_ctl(&ServerMsg::Hello { v: PROTOCOL_VERSION, server: concat!("raybeat ", env!("CARGO_PKG_VERSION")), fps: self.st.library.cfg.fps, frame_version: raybeat_core::frame::FRAME_VERSION });
+                self.send_ctl(&ServerMsg::Hello { v: PROTOCOL_VERSION, server: concat!("raybeat ", env!("CARGO_PKG_VERSION")), fps: self.st.library.cfg.analyzer.fps, frame_version: raybeat_core::frame::FRAME_VERSION });
                 let view = self.st.params.read().unwrap().view();
                 self.params_changed(&view);
             }
             ClientMsg::Play { song, position } => {
-                if !super::library::valid_id(&song) || self.st.library.info(&song).is_none() {
-                    return self.error("unknown_song", &format!("no song '{song}'"));
-                }
+                let row = if raybeat_store::valid_id(&song) { self.st.library.row(&song) } else { None };
+                let Some(row) = row else {
+                    return self.error("unknown_song", &format!("no song '{}'", super::error::clip(&song)));
+                };
                 if !position.is_finite() || position < 0.0 {
                     return self.error("bad_position", "position must be a finite number >= 0");
                 }
-                if let Some(info) = self.st.library.info(&song) {
-                    self.send_ctl(&ServerMsg::AnalysisProgress { song: &song, progress: info.progress, status: info.status });
-                }
-                self.mode = Mode::Song { id: song, anchor_t: position, anchor_at: Instant::now(), playing: true };
+                self.send_ctl(&ServerMsg::AnalysisProgress { song: &song, progress: row.status.progress(), status: row.status.label() });
+                // Not analysed yet: it jumps the queue, and its frames come as they are made.
+                self.st.library.prioritise(&song);
+                self.mode = Mode::Song { id: song, anchor_t: position, anchor_at: Instant::now(), playing: true, cursor: None };
             }
             ClientMsg::Position { t } | ClientMsg::Seek { t } => {
                 if !t.is_finite() || t < 0.0 {
@@ -223,7 +257,7 @@ impl Session {
                 if !(8_000..=192_000).contains(&sample_rate) {
                     return self.error("bad_sample_rate", &format!("sample_rate {sample_rate} is outside 8000..192000"));
                 }
-                match LivePipeline::new(sample_rate, 1, self.st.library.cfg.clone()) {
+                match LivePipeline::new(sample_rate, 1, self.st.library.cfg.analyzer.clone()) {
                     Ok(p) => self.mode = Mode::Live { pipeline: Box::new(p), latest: None },
                     Err(e) => self.error("live", &e.to_string()),
                 }
@@ -278,10 +312,14 @@ async fn session(socket: WebSocket, st: AppState, may_change: bool) {
     let mut progress_rx = st.library.progress_tx.subscribe();
     let ctl = Outbox { tx: ctl_tx, queued };
     let mut s = Session { st: st.clone(), mode: Mode::Idle, rig, overrides, may_change, ctl, frames };
-    let mut ticker = tokio::time::interval(Duration::from_secs_f64(1.0 / s.st.library.cfg.fps as f64));
+    let mut ticker = tokio::time::interval(Duration::from_secs_f64(1.0 / s.st.library.cfg.analyzer.fps as f64));
     ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let mut pinger = tokio::time::interval_at(tokio::time::Instant::now() + PING_EVERY, PING_EVERY);
     let mut last_heard = Instant::now();
+    let mut library_ticker = tokio::time::interval(LIBRARY_EVERY);
+    library_ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    let (mut library_dirty, mut last_library) = (false, None::<LibraryStatusJson>);
+    let mut others = RateLimit::new(OTHER_PROGRESS_PER_S);
 
     loop {
         // Whether this turn changed what a paused session shows (one frame then, not 60 a second).
@@ -325,12 +363,31 @@ async fn session(socket: WebSocket, st: AppState, may_change: bool) {
                 refresh = true;
             },
             e = progress_rx.recv() => {
+                library_dirty = true;
                 if let Ok(e) = e {
                     let mine = matches!(&s.mode, Mode::Song { id, .. } if *id == e.song);
-                    if mine || e.status != "analyzing" {
+                    // Another song's news only when its state changes, and at most
+                    // OTHER_PROGRESS_PER_S a second: a scan of 10,000 songs makes 10,000 of
+                    // them, and the `library` message below sums them up.
+                    let others_ok = e.status != "analyzing" && others.allow();
+                    if mine || others_ok {
                         s.send_ctl(&ServerMsg::AnalysisProgress { song: &e.song, progress: e.progress, status: e.status });
                     }
-                    refresh = mine && e.status == "ready";
+                    if mine && e.status == "ready" {
+                        // The stored frames replace those of the analysis in progress.
+                        if let Mode::Song { cursor, .. } = &mut s.mode {
+                            *cursor = None;
+                        }
+                        refresh = true;
+                    }
+                }
+            }
+            _ = library_ticker.tick(), if library_dirty => {
+                library_dirty = false;
+                let status: LibraryStatusJson = s.st.library.status().into();
+                if last_library.as_ref() != Some(&status) {
+                    s.send_ctl(&ServerMsg::Library { library: &status });
+                    last_library = Some(status);
                 }
             }
         }

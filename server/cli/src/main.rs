@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 mod analyze;
 mod bench;
+mod library;
 mod fpga;
 mod mood;
 mod render;
@@ -38,6 +39,8 @@ pub enum Command {
     Mood(mood::MoodArgs),
     /// Benchmarks (print tables).
     Bench(bench::Bench),
+    /// The song library store: scan a folder into it, show its counts.
+    Library(library::LibraryArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -49,6 +52,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Fpga(a) => fpga::run(a),
         Command::Mood(a) => mood::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Library(a) => library::run(a),
     }
 }
 

@@ -11,10 +11,11 @@ pub struct ServeArgs {
     /// Address to bind (loopback by default; use 0.0.0.0:8080 to serve the LAN).
     #[arg(long, default_value = "127.0.0.1:8080")]
     pub addr: SocketAddr,
-    /// A folder of songs (wav, flac, mp3, ogg) added to the library at start-up.
+    /// Your music folder (scanned recursively, watched while the server runs); songs are
+    /// analysed once and kept in the library store under --data.
     #[arg(long)]
     pub music: Option<PathBuf>,
-    /// Where uploads and saved parameters live.
+    /// Where the library store (library.sqlite), uploads and saved parameters live.
     #[arg(long, default_value = "raybeat-data")]
     pub data: PathBuf,
     /// The built page.
@@ -30,7 +31,8 @@ pub struct ServeArgs {
     /// for 48 kHz stereo, 2 764 MB at 120 minutes).
     #[arg(long)]
     pub max_decoded_mb: Option<u64>,
-    /// Songs decoded and analysed at once (each holds one song's audio in memory).
+    /// Songs analysed at once (default: one per core; they run at a lower priority than the
+    /// frame streams, and the song a client plays has a lane of its own).
     #[arg(long)]
     pub analysis_workers: Option<usize>,
     /// Access token required on every request. Generated and printed with the URL when
@@ -102,6 +104,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
     let rt = tokio::runtime::Runtime::new().context("starting the tokio runtime")?;
     let served = rt.block_on(async move {
         let state = AppState::new(config.clone())?;
+        crate::library::follow(&state.library, false);
         let listener = tokio::net::TcpListener::bind(config.addr)
             .await
             .with_context(|| format!("cannot bind {}", config.addr))?;

@@ -68,8 +68,8 @@ async fn a_song_longer_than_the_limit_without_a_stated_length_fails_while_decodi
     let id = json(&body)["id"].as_str().unwrap().to_string();
     let t0 = Instant::now();
     let err = loop {
-        if let Some(raybeat_api::SongStatus::Failed(e)) = state.library.data(&id) {
-            break e;
+        if let Some(r) = state.library.row(&id).filter(|r| r.status == raybeat_api::SongStatus::Failed) {
+            break r.error.unwrap_or_default();
         }
         assert!(t0.elapsed() < Duration::from_secs(30), "the decode did not stop at the limit");
         tokio::time::sleep(Duration::from_millis(50)).await;
@@ -114,7 +114,7 @@ async fn uploads_are_stored_under_the_detected_format_served_only_as_audio_and_f
     assert!(headers["content-security-policy"].to_str().unwrap().contains("script-src 'self'"));
     drop(state);
     let restarted = common::state_in(dir.path(), |_| {});
-    let listed: Vec<String> = restarted.library.list().into_iter().map(|s| s.id).collect();
+    let listed: Vec<String> = restarted.library.rows().into_iter().map(|s| s.id).collect();
     for id in &ids {
         assert!(listed.contains(id), "{id} lost at restart: {listed:?}");
     }
@@ -135,7 +135,7 @@ async fn twenty_concurrent_uploads_of_the_same_name_become_twenty_songs() {
         ids.insert(json(&body)["id"].as_str().unwrap().to_string());
     }
     assert_eq!(ids.len(), 20, "{ids:?}");
-    let uploads = t.state.library.list().into_iter().filter(|s| s.kind == raybeat_api::SongKind::Upload).count();
+    let uploads = t.state.library.rows().into_iter().filter(|s| s.kind == raybeat_api::SongKind::Upload).count();
     assert_eq!(uploads, 20);
     assert_eq!(uploads_in(t.dir.path()).len(), 20);
 }

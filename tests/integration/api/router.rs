@@ -37,8 +37,10 @@ async fn demo_song_is_listed_and_served_with_ranges() {
     let t = common::state_with(1 << 20, false);
     let (status, _, body) = call(&t.state, get("/api/songs")).await;
     assert_eq!(status, StatusCode::OK);
-    let list = json(&body);
-    assert!(list.as_array().unwrap().iter().any(|s| s["id"] == "demo" && s["kind"] == "demo"));
+    let page = json(&body);
+    assert!(page["songs"].as_array().unwrap().iter().any(|s| s["id"] == "demo" && s["kind"] == "demo"));
+    assert_eq!(page["total"], 1);
+    assert_eq!(page["library"]["total"], 1);
 
     let req = Request::builder().uri("/api/songs/demo/audio").header("range", "bytes=0-99").body(Body::empty()).unwrap();
     let (status, headers, body) = call(&t.state, req).await;
@@ -66,7 +68,8 @@ async fn upload_is_decoded_analysed_listed_and_deletable() {
     assert_eq!(info["status"], "ready");
     assert!((info["duration_s"].as_f64().unwrap() - 3.0).abs() < 0.01);
 
-    let (stored, mime) = t.state.library.audio_file(&id).unwrap();
+    let row = t.state.library.row(&id).unwrap();
+    let (stored, mime) = (row.path, row.container.map(|c| c.mime()));
     assert_eq!(mime, Some("audio/wav"));
     assert_eq!(stored.file_name().unwrap(), "my-song-live.wav", "stored under the id and the detected container");
     assert!(stored.is_file());
@@ -89,7 +92,7 @@ async fn corrupt_upload_gets_a_clear_4xx_and_the_library_loses_nothing() {
     let t = common::state_with(4 << 20, false);
     let (status, _, _) = call(&t.state, multipart("good.wav", &common::small_wav(1.0))).await;
     assert_eq!(status, StatusCode::CREATED);
-    let before: Vec<String> = t.state.library.list().into_iter().map(|s| s.id).collect();
+    let before: Vec<String> = t.state.library.rows().into_iter().map(|s| s.id).collect();
 
     let mut truncated = common::small_wav(1.0);
     truncated.truncate(40);
@@ -99,7 +102,7 @@ async fn corrupt_upload_gets_a_clear_4xx_and_the_library_loses_nothing() {
         let msg = json(&body)["error"]["message"].as_str().unwrap().to_string();
         assert!(msg.contains(name), "the error names the file: {msg}");
     }
-    let after: Vec<String> = t.state.library.list().into_iter().map(|s| s.id).collect();
+    let after: Vec<String> = t.state.library.rows().into_iter().map(|s| s.id).collect();
     assert_eq!(before, after);
     let stored: Vec<_> = std::fs::read_dir(t.dir.path().join("uploads")).unwrap().collect();
     assert_eq!(stored.len(), 1, "rejected uploads leave no file behind");

@@ -29,9 +29,9 @@ pub fn state_with(max_upload: usize, persist: bool) -> TestServer {
 pub async fn wait_ready(state: &AppState, id: &str, limit: Duration) {
     let t0 = Instant::now();
     loop {
-        match state.library.data(id) {
-            Some(SongStatus::Ready(_)) => return,
-            Some(SongStatus::Failed(e)) => panic!("song {id} failed: {e}"),
+        match state.library.row(id) {
+            Some(r) if r.status == SongStatus::Ready => return,
+            Some(r) if r.status == SongStatus::Failed => panic!("song {id} failed: {:?}", r.error),
             _ => {}
         }
         assert!(t0.elapsed() < limit, "song {id} not analysed within {limit:?}");

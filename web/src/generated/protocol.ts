@@ -13,7 +13,7 @@ export type ClientMsg = { "type": "hello", v: number, client?: string, } | { "ty
 /**
  * Server to client.
  */
-export type ServerMsg = { "type": "hello", v: number, server: string, fps: number, frame_version: number, } | { "type": "frame", song: string, playing: boolean, sent_at_ms: number, globals: Array<number>, frame: ParamFrame, } | { "type": "params_changed", params: ParamsView, } | { "type": "analysis_progress", song: string, progress: number, status: string, } | { "type": "error", code: string, message: string, };
+export type ServerMsg = { "type": "hello", v: number, server: string, fps: number, frame_version: number, } | { "type": "frame", song: string, playing: boolean, sent_at_ms: number, globals: Array<number>, frame: ParamFrame, } | { "type": "params_changed", params: ParamsView, } | { "type": "analysis_progress", song: string, progress: number, status: string, } | { "type": "library", library: LibraryStatusJson, } | { "type": "error", code: string, message: string, };
 
 /**
  * What `GET /api/params` returns and `params_changed` carries: the active scene's view.
@@ -26,17 +26,53 @@ export type ParamsView = { revision: number, scene: string, overrides: { [key in
  */
 export type ParamsPatch = { scene: string | null, overrides: { [key in string]: number | null }, mappings: Array<Mapping>, reset_mappings: Array<string>, };
 
-export type SongKind = "demo" | "library" | "upload";
-
 /**
- * The JSON a client sees for a song.
+ * The JSON a client sees for a song (one row of the library list).
  */
-export type SongInfo = { id: string, title: string, kind: SongKind,
+export type SongInfo = { id: string,
 /**
- * "analyzing", "ready" or "failed".
+ * From the file's tags, else its name.
  */
-status: "analyzing" | "ready" | "failed",
+title: string, artist: string | null, album: string | null, track: number | null, kind: "demo" | "library" | "upload",
+/**
+ * "queued", "analyzing", "ready" or "failed".
+ */
+status: "queued" | "analyzing" | "ready" | "failed",
 /**
  * 0..1 while analysing.
  */
-progress: number, duration_s: number | null, sample_rate: number | null, channels: number | null, tempo_bpm: number | null, tempo_confidence: number | null, beats: number | null, onsets: number | null, mood: unknown, error: string | null, audio_url: string, };
+progress: number, duration_s: number | null, sample_rate: number | null, channels: number | null, tempo_bpm: number | null, tempo_confidence: number | null,
+/**
+ * "A minor"
+ */
+key: string | null,
+/**
+ * The key on the Camelot wheel, "8A" (what DJ software shows).
+ */
+camelot: string | null,
+/**
+ * "happy", "sad" or "angry".
+ */
+mood: string | null, energy: number | null, valence: number | null, beats: number | null, onsets: number | null, error: string | null, audio_url: string, };
+
+/**
+ * The library's counts (`GET /api/library`, every page, the `library` WebSocket message).
+ */
+export type LibraryStatusJson = { total: number, ready: number, analyzing: number, queued: number, failed: number,
+/**
+ * 0..1 over all songs.
+ */
+progress: number,
+/**
+ * A folder scan is running.
+ */
+scanning: boolean, };
+
+/**
+ * A page of the library list.
+ */
+export type SongPage = {
+/**
+ * Songs matching the query (all pages).
+ */
+total: number, offset: number, limit: number, songs: Array<SongInfo>, library: LibraryStatusJson, };

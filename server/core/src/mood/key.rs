@@ -109,6 +109,18 @@ impl Key {
         format!("{} {}", PITCH_NAMES[self.tonic as usize % 12], m)
     }
 
+    /// The key's place on the Camelot wheel DJ software shows ("8A" = A minor, "8B" = C
+    /// major): neighbours on the wheel mix harmonically. The number walks the circle of
+    /// fifths from B major / G# minor at 1; A is minor, B major.
+    pub fn camelot(&self) -> String {
+        let major_tonic = match self.mode {
+            Mode::Major => self.tonic as u32,
+            Mode::Minor => self.tonic as u32 + 3, // the relative major shares the number
+        };
+        let n = (major_tonic * 7 % 12 + 7) % 12 + 1;
+        format!("{n}{}", if self.mode == Mode::Major { 'B' } else { 'A' })
+    }
+
     /// Parses "A minor", "F# major", "Bb minor" (sharps or flats; case-insensitive mode).
     pub fn parse(s: &str) -> Option<Key> {
         let mut it = s.split_whitespace();
@@ -214,6 +226,20 @@ pub fn estimate_key_by(chroma: &[f32; 12], profiles: &Profiles) -> Option<KeyEst
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn camelot_numbers_match_the_published_wheel() {
+        // The wheel as Mixed In Key prints it.
+        let wheel = [
+            ("C major", "8B"), ("G major", "9B"), ("D major", "10B"), ("A major", "11B"), ("E major", "12B"), ("B major", "1B"),
+            ("F# major", "2B"), ("Db major", "3B"), ("Ab major", "4B"), ("Eb major", "5B"), ("Bb major", "6B"), ("F major", "7B"),
+            ("A minor", "8A"), ("E minor", "9A"), ("B minor", "10A"), ("F# minor", "11A"), ("C# minor", "12A"), ("G# minor", "1A"),
+            ("Eb minor", "2A"), ("Bb minor", "3A"), ("F minor", "4A"), ("C minor", "5A"), ("G minor", "6A"), ("D minor", "7A"),
+        ];
+        for (name, code) in wheel {
+            assert_eq!(Key::parse(name).unwrap().camelot(), code, "{name}");
+        }
+    }
 
     #[test]
     fn key_names_round_trip_and_accept_flats() {
