@@ -1,6 +1,8 @@
 // REST calls (see /api/openapi.json).
 
-import type { Catalog, ParamsPatch, ParamsView, SongInfo } from './types';
+import { songsQueryString, type SongQuery } from './library';
+import type { LibraryStatus, SongDetail, SongInfo, SongPage } from './library_types';
+import type { Catalog, ParamsPatch, ParamsView } from './types';
 
 async function check(res: Response): Promise<Response> {
   if (res.ok) return res;
@@ -14,8 +16,16 @@ async function check(res: Response): Promise<Response> {
   throw new Error(message);
 }
 
+/** Where a song's audio is (the server's `audio_url`), for a song known only by its id. */
+export const songAudioUrl = (id: string): string => `/api/songs/${encodeURIComponent(id)}/audio`;
+
 export const api = {
-  songs: async (): Promise<SongInfo[]> => (await check(await fetch('/api/songs'))).json(),
+  /** One page of the library: the songs matching `q`, sorted, from `offset`. */
+  songs: async (query: Partial<SongQuery> = {}): Promise<SongPage> => (await check(await fetch(`/api/songs?${songsQueryString(query)}`))).json(),
+  song: async (id: string): Promise<SongDetail> => (await check(await fetch(`/api/songs/${encodeURIComponent(id)}`))).json(),
+  library: async (): Promise<LibraryStatus> => (await check(await fetch('/api/library'))).json(),
+  /** Starts a scan of the music folder; the answer (202) is the status as the scan starts. */
+  rescan: async (): Promise<LibraryStatus> => (await check(await fetch('/api/library/rescan', { method: 'POST' }))).json(),
   scenes: async (): Promise<Catalog> => (await check(await fetch('/api/scenes'))).json(),
   // the FPGA scene table (rtl/scenes/scenes.json); web/src/fpga.ts types and checks it
   fpgaScenes: async (): Promise<unknown> => (await check(await fetch('/api/fpga/scenes'))).json(),

@@ -1,18 +1,19 @@
 // raybeat page: straight-line set-up, then one animation loop.
-import { api } from './api';
+import { api, songAudioUrl } from './api';
 import { initGpu } from './gpu';
 import { FrameSocket } from './net';
 import { Player } from './player';
 import { createRenderer, setRenderScale, type Renderer } from './renderer';
 import { fpgaSceneFor, loadFpgaScenes, startFpgaView, type FpgaSceneTable } from './fpga';
+import { isTypingTarget } from './keys';
+import { LibraryView } from './library_view';
 import { startMic } from './mic';
-import type { Catalog, ParamsView, SongInfo } from './types';
-import { drawSpectrum, el, renderParams, renderScenes, renderSongs, showGpuError, toast, updateReadouts } from './ui';
+import type { Catalog, ParamsView } from './types';
+import { drawSpectrum, el, renderParams, renderScenes, showGpuError, toast, trackBarHeight, updateReadouts } from './ui';
 
 const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/api/ws`;
 let catalog: Catalog = { scenes: [] };
 let params: ParamsView | undefined;
-let songs: SongInfo[] = [];
 let renderer: Renderer | undefined;
 let stopMic: (() => void) | undefined;
 let stopFpga: (() => void) | undefined;
@@ -30,10 +31,16 @@ const startFpga = () => {
   stopFpga = startFpgaView(fpgaScene, el.fpgaCanvas, el.fpgaStats);
 };
 
-const refreshSongs = async () => {
-  songs = await api.songs();
-  renderSongs(songs, player.song);
-};
+// The library panel (library_view.ts): a click on a row plays that song.
+const library = new LibraryView(el.library, {
+  onPlay: (s) => selectSong(s.id, true),
+  onError: (message) => toast(message),
+  onToggle: (open) => {
+    el.libraryToggle.classList.toggle('on', open);
+    el.libraryToggle.setAttribute('aria-expanded', String(open));
+  },
+});
+const refreshSongs = () => library.refresh();
 
 const showParams = () => {
   const scene = catalog.scenes.find((s) => s.name === params?.scene);
@@ -53,21 +60,32 @@ const socket = new FrameSocket(wsUrl, {
       startFpga();
     }
   },
-  onProgress: (_song, _p, status) => {
-    if (status !== 'analyzing') void refreshSongs();
-  },
+  onProgress: (song, progress, status) => library.onProgress(song, progress, status),
+  onLibrary: (l) => library.setLibrary(l),
   onError: (code, message) => toast(`${code}: ${message}`),
   onStatus: (up) => !up && toast('connection to the server lost, retrying…'),
 });
 const player = new Player(el.audio, (t) => socket.send({ type: 'position', t }));
 
+// Plays song `id` (a library row, an upload, or the demo at start-up). The song need not be on
+// a page the panel has fetched, nor analysed yet: its audio URL follows from its id, and the
+// server starts frames once the analysis reaches the play position.
 const selectSong = (id: string, autoplay: boolean) => {
-  const s = songs.find((x) => x.id === id);
-  if (!s) return;
-  player.load(s.id, s.audio_url);
-  socket.play(s.id, 0);
+  const s = library.song(id);
+  player.load(id, s?.audio_url ?? songAudioUrl(id));
+  socket.play(id, 0);
   socket.send({ type: 'pause' });
-  if (autoplay) void el.audio.play();
+  library.setCurrent(id);
+  showNowPlaying(id, s?.title);
+  // A song whose audio the browser cannot decode says so instead of an unhandled rejection.
+  if (autoplay) el.audio.play().catch((e: unknown) => toast(`cannot play ${s?.title ?? id}: ${e instanceof Error ? e.message : e}`));
+};
+const showNowPlaying = (id: string, title: string | undefined) => {
+  el.nowPlaying.textContent = title ?? '';
+  el.nowPlaying.title = title ? `Playing: ${title}` : '';
+  if (title === undefined) {
+    void api.song(id).then((d) => player.song === id && showNowPlaying(id, d.title ?? ''), () => undefined);
+  }
 };
 
 const togglePlay = () => (el.audio.paused ? void el.audio.play() : el.audio.pause());
@@ -82,7 +100,7 @@ el.audio.onpause = () => {
 el.audio.onseeked = () => socket.send({ type: 'seek', t: el.audio.currentTime });
 el.play.onclick = togglePlay;
 el.seek.oninput = () => (el.audio.currentTime = Number(el.seek.value) * (el.audio.duration || 0));
-el.songs.onchange = () => selectSong(el.songs.value, true);
+el.libraryToggle.onclick = () => library.toggle();
 el.scenes.onchange = () => void api.patchParams({ scene: el.scenes.value }).catch((e) => toast(String(e)));
 el.offset.oninput = () => {
   player.offset = Number(el.offset.value);
@@ -95,7 +113,7 @@ const upload = async (file: File) => {
   toast(`uploading ${file.name}…`);
   try {
     const info = await api.upload(file);
-    await refreshSongs();
+    refreshSongs();
     toast(`${file.name} added; analysing`);
     selectSong(info.id, false);
   } catch (e) {
@@ -146,7 +164,8 @@ el.fpga.onclick = () => {
 };
 
 window.onkeydown = (e) => {
-  if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
+  // Typing (the library search above all) and the browser's own chords (Ctrl+L) are not shortcuts.
+  if (isTypingTarget(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
   const scenes = catalog.scenes.map((s) => s.name);
   const i = scenes.indexOf(params?.scene ?? '');
   if (e.key === ' ') togglePlay();
@@ -154,6 +173,7 @@ window.onkeydown = (e) => {
   else if (e.key === 'ArrowLeft') el.audio.currentTime = Math.max(0, el.audio.currentTime - 5);
   else if (e.key === 'f') el.full.click();
   else if (e.key === 'p') el.panelToggle.click();
+  else if (e.key === 'l') library.toggle();
   else if (e.key === 'm') el.mic.click();
   else if (e.key === 'g') el.fpga.click();
   else if (e.key === 's' && scenes.length) void api.patchParams({ scene: scenes[(i + 1) % scenes.length] });
@@ -162,15 +182,16 @@ window.onkeydown = (e) => {
   e.preventDefault();
 };
 
-// Start-up: catalog, songs and the FPGA scene table first, the GPU in parallel; a missing GPU
-// still leaves the UI, a missing FPGA table only the FPGA view (it shows the error).
-const [cat, list, fpgaTable] = await Promise.all([api.scenes(), api.songs(), loadFpgaScenes().catch((e: unknown) => (e instanceof Error ? e : new Error(String(e))))]);
+// Start-up: catalog and the FPGA scene table first, the GPU in parallel; a missing GPU
+// still leaves the UI, a missing FPGA table only the FPGA view (it shows the error). The
+// library's counts come on their own: the panel fetches its rows when it opens.
+trackBarHeight();
+void api.library().then((l) => library.setLibrary(l), (e: unknown) => console.error('library:', e));
+const [cat, fpgaTable] = await Promise.all([api.scenes(), loadFpgaScenes().catch((e: unknown) => (e instanceof Error ? e : new Error(String(e))))]);
 catalog = cat;
-songs = list;
 fpgaScenes = fpgaTable;
 if (fpgaScenes instanceof Error) console.error(fpgaScenes.message);
 params = await api.params();
-renderSongs(songs, 'demo');
 showParams();
 selectSong('demo', false);
 try {
@@ -202,4 +223,4 @@ const loop = (now: number) => {
 requestAnimationFrame(loop);
 
 // Hooks for the browser test (tests/browser.test.ts) and for people poking in the console.
-Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, selectSong, refreshSongs, setRenderScale } });
+Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, selectSong, refreshSongs, library, setRenderScale } });

@@ -2,6 +2,7 @@
 // and reports the audio clock (`position`) so the server's frames follow playback.
 
 import { FrameBuffer } from './framebuffer';
+import type { LibraryMsg, LibraryStatus } from './library_types';
 import { PROTOCOL_VERSION, type ClientMsg, type ParamFrame, type ParamsView, type ServerMsg } from './types';
 
 /** A frame as drawn: the ParamFrame and the uniform block the server packed for it. */
@@ -17,6 +18,8 @@ export interface NetEvents {
   onProgress(song: string, progress: number, status: string): void;
   onError(code: string, message: string): void;
   onStatus(connected: boolean): void;
+  /** The library's counts changed (the server sends this at most twice a second). */
+  onLibrary?(library: LibraryStatus): void;
 }
 
 export class FrameSocket {
@@ -49,7 +52,8 @@ export class FrameSocket {
     };
     ws.onmessage = (e) => {
       if (typeof e.data !== 'string') return;
-      const msg = JSON.parse(e.data) as ServerMsg;
+      // `library` is not in the generated ServerMsg yet (issue 18); see library_types.ts.
+      const msg = JSON.parse(e.data) as ServerMsg | LibraryMsg;
       switch (msg.type) {
         case 'frame':
           this.framesReceived++;
@@ -65,6 +69,9 @@ export class FrameSocket {
           break;
         case 'error':
           this.ev.onError(msg.code, msg.message);
+          break;
+        case 'library':
+          this.ev.onLibrary?.(msg.library);
           break;
       }
     };

@@ -1,7 +1,7 @@
 // DOM bindings of the control bar, the parameter panel, the overlays and the shortcuts.
 // No rendering or networking here: main.ts wires these to the player, socket and renderer.
 
-import type { Catalog, ParamFrame, ParamsView, SceneDef, SongInfo } from './types';
+import type { Catalog, ParamFrame, ParamsView, SceneDef } from './types';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -12,7 +12,9 @@ export const el = {
   play: $<HTMLButtonElement>('play'),
   seek: $<HTMLInputElement>('seek'),
   clock: $<HTMLSpanElement>('clock'),
-  songs: $<HTMLSelectElement>('songs'),
+  libraryToggle: $<HTMLButtonElement>('library-toggle'),
+  library: $<HTMLElement>('library'),
+  nowPlaying: $<HTMLSpanElement>('now-playing'),
   upload: $<HTMLInputElement>('upload'),
   scenes: $<HTMLSelectElement>('scenes'),
   mood: $<HTMLSpanElement>('mood'),
@@ -28,6 +30,7 @@ export const el = {
   fpgaStats: $<HTMLDivElement>('fpga-stats'),
   full: $<HTMLButtonElement>('full'),
   panelToggle: $<HTMLButtonElement>('panel-toggle'),
+  bar: $<HTMLElement>('bar'),
   panel: $<HTMLElement>('panel'),
   params: $<HTMLDivElement>('params'),
   dropHint: $<HTMLDivElement>('drop-hint'),
@@ -50,17 +53,12 @@ export function showGpuError(reason: string): void {
 
 const fmt = (s: number) => `${Math.floor(s / 60)}:${String(Math.floor(s % 60)).padStart(2, '0')}`;
 
-export function renderSongs(list: SongInfo[], current?: string): void {
-  el.songs.replaceChildren(
-    ...list.map((s) => {
-      const o = document.createElement('option');
-      o.value = s.id;
-      const state = s.status === 'ready' ? (s.tempo_bpm ? ` · ${s.tempo_bpm.toFixed(0)} BPM` : '') : s.status === 'failed' ? ' · failed' : ` · ${(s.progress * 100).toFixed(0)}%`;
-      o.textContent = `${s.title}${state}`;
-      o.selected = s.id === current;
-      return o;
-    }),
-  );
+/** Keeps --bar-h at the control bar's height (it wraps onto more lines in a narrow window),
+ * so the side panels end above it instead of under it. */
+export function trackBarHeight(): void {
+  const set = () => document.documentElement.style.setProperty('--bar-h', `${el.bar.offsetHeight}px`);
+  new ResizeObserver(set).observe(el.bar);
+  set();
 }
 
 export function renderScenes(cat: Catalog, active: string): void {
