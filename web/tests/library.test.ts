@@ -23,7 +23,7 @@ import {
 import type { LibraryStatus, SongInfo, SongPage } from '../src/library_types';
 import { debounce, throttle } from '../src/timing';
 
-const lib: LibraryStatus = { total: 3, ready: 1, analyzing: 1, queued: 0, failed: 1, progress: 0.5, scanning: false };
+const lib: LibraryStatus = { total: 3, ready: 1, analyzing: 1, queued: 0, failed: 1, progress: 0.5, scanning: false, analysed_since_start: 2 };
 
 function song(id: string, over: Partial<SongInfo> = {}): SongInfo {
   return {
@@ -309,8 +309,8 @@ describe('formatting', () => {
 
   it('the library line: ready N of M, then only the counts that are not zero', () => {
     expect(formatLibraryStatus(null)).toBe('library …');
-    expect(formatLibraryStatus({ total: 1234, ready: 812, analyzing: 2, queued: 417, failed: 3, progress: 0.667, scanning: true })).toBe('ready 812 of 1234 · analyzing 2 · queued 417 · failed 3 · 66% · scanning folder…');
-    expect(formatLibraryStatus({ total: 5, ready: 5, analyzing: 0, queued: 0, failed: 0, progress: 1, scanning: false })).toBe('ready 5 of 5');
+    expect(formatLibraryStatus({ total: 1234, ready: 812, analyzing: 2, queued: 417, failed: 3, progress: 0.667, scanning: true, analysed_since_start: 815 })).toBe('ready 812 of 1234 · analyzing 2 · queued 417 · failed 3 · 66% · scanning folder…');
+    expect(formatLibraryStatus({ total: 5, ready: 5, analyzing: 0, queued: 0, failed: 0, progress: 1, scanning: false, analysed_since_start: 0 })).toBe('ready 5 of 5');
   });
 });
 

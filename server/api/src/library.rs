@@ -35,6 +35,7 @@ pub struct SongInfo {
     /// The key on the Camelot wheel, "8A" (what DJ software shows).
     pub camelot: Option<String>,
     /// "happy", "sad" or "angry".
+    #[cfg_attr(test, ts(type = "\"happy\" | \"sad\" | \"angry\" | null"))]
     pub mood: Option<String>,
     pub energy: Option<f32>,
     pub valence: Option<f32>,
@@ -112,11 +113,13 @@ pub struct LibraryStatusJson {
     pub progress: f32,
     /// A folder scan is running.
     pub scanning: bool,
+    /// Songs analysed since the server started (0 after a restart with nothing new).
+    pub analysed_since_start: usize,
 }
 
 impl From<LibraryStatus> for LibraryStatusJson {
     fn from(s: LibraryStatus) -> Self {
-        LibraryStatusJson { total: s.total, ready: s.ready, analyzing: s.analyzing, queued: s.queued, failed: s.failed, progress: s.progress, scanning: s.scanning }
+        LibraryStatusJson { total: s.total, ready: s.ready, analyzing: s.analyzing, queued: s.queued, failed: s.failed, progress: s.progress, scanning: s.scanning, analysed_since_start: s.analysed_since_start }
     }
 }
 

@@ -20,6 +20,8 @@ pub enum BenchCommand {
     Fpga(bench::fpga::BenchArgs),
     /// WebSocket load: N clients against a real server on loopback, plus a stalled one.
     Server(bench::server::BenchServerArgs),
+    /// The library: N songs in --music, first scan, memory, restart, search and sort latency.
+    Library(bench::library::BenchLibraryArgs),
 }
 
 pub fn run(b: Bench) -> anyhow::Result<()> {
@@ -28,5 +30,6 @@ pub fn run(b: Bench) -> anyhow::Result<()> {
         BenchCommand::Render(a) => bench::render::run(a),
         BenchCommand::Fpga(a) => bench::fpga::bench(a),
         BenchCommand::Server(a) => bench::server::run(a),
+        BenchCommand::Library(a) => bench::library::run(a),
     }
 }

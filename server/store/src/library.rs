@@ -95,6 +95,8 @@ pub struct LibraryStatus {
     /// 0..1 over all songs (a song in analysis counts by its fraction).
     pub progress: f32,
     pub scanning: bool,
+    /// Analyses started since the server started (0 after a restart with nothing new).
+    pub analysed_since_start: usize,
 }
 
 struct Entry {
@@ -376,7 +378,7 @@ impl Library {
 
     pub fn status(&self) -> LibraryStatus {
         let idx = self.index.read().unwrap();
-        let mut s = LibraryStatus { total: idx.songs.len(), scanning: self.scanning.load(Ordering::Relaxed), ..Default::default() };
+        let mut s = LibraryStatus { total: idx.songs.len(), scanning: self.scanning.load(Ordering::Relaxed), analysed_since_start: self.analyses_started(), ..Default::default() };
         let mut done = 0.0f64;
         for e in idx.songs.values() {
             match e.row.status {

@@ -53,7 +53,7 @@ camelot: string | null,
 /**
  * "happy", "sad" or "angry".
  */
-mood: string | null, energy: number | null, valence: number | null, beats: number | null, onsets: number | null, error: string | null, audio_url: string, };
+mood: "happy" | "sad" | "angry" | null, energy: number | null, valence: number | null, beats: number | null, onsets: number | null, error: string | null, audio_url: string, };
 
 /**
  * The library's counts (`GET /api/library`, every page, the `library` WebSocket message).
@@ -66,7 +66,11 @@ progress: number,
 /**
  * A folder scan is running.
  */
-scanning: boolean, };
+scanning: boolean,
+/**
+ * Songs analysed since the server started (0 after a restart with nothing new).
+ */
+analysed_since_start: number, };
 
 /**
  * A page of the library list.

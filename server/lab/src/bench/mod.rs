@@ -6,11 +6,13 @@
 //!   attributes the cone on/off differences)
 //! * [`fpga`]     the Verilator model's speed, cycles against cores, fidelity against f32
 //! * [`server`]   WebSocket load against a real server on loopback
+//! * [`library`]  a music folder of N songs: first scan, memory, restart, query latency
 //! * [`chart`]    the chart data the benches write (drawn by scripts/charts/draw.py)
 
 pub mod analysis;
 pub mod chart;
 pub mod fpga;
+pub mod library;
 pub mod render;
 pub mod render_diagnose;
 pub mod server;
