@@ -756,3 +756,14 @@ def run_main(fn):
 
 if __name__ == "__main__" and len(sys.argv) == 5 and sys.argv[1] == "--main-stream":
     _main_stream_child(*sys.argv[2:5])
+
+
+def all_songs(server_url):
+    """Every song of GET /api/songs (a page object since the library store; 500 a page)."""
+    songs, offset = [], 0
+    while True:
+        page = requests.get(f"{server_url}/api/songs", params={"offset": offset, "limit": 500}, timeout=10).json()
+        songs.extend(page["songs"])
+        offset += len(page["songs"])
+        if not page["songs"] or offset >= page["total"]:
+            return songs

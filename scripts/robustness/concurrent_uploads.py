@@ -12,7 +12,7 @@ import time
 
 import requests
 
-from common import MainStream, ProcMonitor, Report, Server, arg_parser, body_json, log, run_main, sine_wav, upload
+from common import all_songs, MainStream, ProcMonitor, Report, Server, arg_parser, body_json, log, run_main, sine_wav, upload
 
 
 def main():
@@ -47,7 +47,7 @@ def main():
     stream.stop()
     codes = [c for c, _ in answers]
     ids = [i for c, i in answers if c == 201]
-    songs = requests.get(srv.url + "/api/songs", timeout=10).json()
+    songs = all_songs(srv.url)
     uploads = [s for s in songs if s.get("kind") == "upload"]
     n201 = codes.count(201)
     rep.check("all_201", n201 == a.n, f"{n201} of {a.n} answered 201; codes {sorted(set(map(str, codes)))}")

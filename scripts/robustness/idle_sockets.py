@@ -17,7 +17,7 @@ import time
 
 import requests
 
-from common import (MainStream, ProcMonitor, Report, Server, arg_parser, body_json, log, raise_nofile, raw_ws_open, run_main,
+from common import (all_songs, MainStream, ProcMonitor, Report, Server, arg_parser, body_json, log, raise_nofile, raw_ws_open, run_main,
                     sine_wav, upload, ws_frame)
 
 
@@ -86,7 +86,7 @@ def main():
     ids = [i for c, i in answers if c == 201]
     pending = set(ids)
     while pending and time.monotonic() - t0 < a.window_max:
-        songs = {s["id"]: s["status"] for s in requests.get(srv.url + "/api/songs", timeout=10).json()}
+        songs = {s["id"]: s["status"] for s in all_songs(srv.url)}
         pending = {i for i in pending if songs.get(i) not in ("ready", "failed")}
         if pending:
             time.sleep(0.5)

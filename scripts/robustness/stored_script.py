@@ -14,7 +14,7 @@ import time
 
 import requests
 
-from common import MainStream, ProcMonitor, Report, Server, arg_parser, body_json, log, run_main, sine_wav, upload, with_chunk
+from common import all_songs, MainStream, ProcMonitor, Report, Server, arg_parser, body_json, log, run_main, sine_wav, upload, with_chunk
 
 NAMES = ["cover.html", "script.sh", "noext", "x.aiff", "page.html", "a.verylongextension"]
 PAYLOAD = (b"<html><body><script>fetch('/api/params',{method:'PUT',headers:{'Content-Type':'application/json'},"
@@ -61,7 +61,7 @@ def main():
 
     # restart on the same data folder: every upload must come back
     srv.restart()
-    listed = {s["id"]: s for s in requests.get(srv.url + "/api/songs", timeout=10).json()}
+    listed = {s["id"]: s for s in all_songs(srv.url)}
     lost = [f"{n}({i})" for n, i in ids.items() if i not in listed]
     rep.check("kept_after_restart", not lost and len(ids) == len(NAMES),
               f"{len(ids) - len(lost)} of {len(ids)} uploaded ids listed after the restart" + (f"; lost {', '.join(lost)}" if lost else ""))

@@ -6,42 +6,17 @@
 // so a playing song would move on before the shot) and waits for a few frames.
 //   node scripts/screenshots/page_moods.mjs [--bin target/debug/raybeat] [--out docs]
 // Needs `npm run build` (web/dist) and a built binary.
-import { chromium } from 'playwright-core';
-import { spawn } from 'node:child_process';
-import { mkdtempSync, copyFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join, resolve, dirname } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { copyFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { arg, launchChromium, root, sleep, startServer, waitReady } from './common.mjs';
 
-const root = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
-const arg = (name, dflt) => {
-  const i = process.argv.indexOf(name);
-  return i > 0 ? process.argv[i + 1] : dflt;
-};
 const bin = resolve(arg('--bin', join(root, 'target/debug/raybeat')));
 const out = resolve(arg('--out', join(root, 'docs')));
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-const server = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--data', mkdtempSync(join(tmpdir(), 'raybeat-shots-')), '--web', join(root, 'web/dist')], { stdio: ['ignore', 'pipe', 'inherit'] });
-const base = await new Promise((ok, fail) => {
-  server.stdout.on('data', (b) => {
-    const m = /http:\/\/[0-9.:]+\//.exec(b.toString());
-    if (m) ok(m[0]);
-  });
-  server.on('exit', (c) => fail(new Error(`raybeat serve exited with ${c}`)));
-});
+const { server, base } = await startServer(bin);
 let browser;
 try {
-  for (let i = 0; i < 900; i++) {
-    const s = await (await fetch(`${base}api/songs/demo`)).json();
-    if (s.status === 'ready') break;
-    await sleep(200);
-  }
-  browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    ignoreDefaultArgs: true,
-    args: ['--headless=new', '--no-sandbox', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', `--user-data-dir=${mkdtempSync(join(tmpdir(), 'raybeat-chromium-'))}`, '--remote-debugging-pipe', '--no-startup-window', '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-angle=swiftshader', '--autoplay-policy=no-user-gesture-required'],
-  });
+  await waitReady(base, 'demo');
+  browser = await launchChromium();
   const page = await browser.newPage({ viewport: { width: 960, height: 540 } });
   page.on('console', (m) => m.type() === 'error' && console.error('page:', m.text()));
   await page.goto(base);

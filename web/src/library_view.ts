@@ -65,8 +65,10 @@ export class LibraryView {
     this.scroll.addEventListener('scroll', () => this.draw(), { passive: true });
     new ResizeObserver(() => this.draw()).observe(this.scroll);
     this.rows.addEventListener('click', (e) => {
+      // The song the row shows, by id: a newer page (another sort) may have arrived since the
+      // row was drawn, and the click is for what the user saw.
       const row = (e.target as Element).closest<HTMLElement>('.lib-row');
-      const song = row ? this.pager.row(Number(row.dataset.index)) : undefined;
+      const song = row?.dataset.id ? this.pager.find(row.dataset.id) : undefined;
       if (song) this.ev.onPlay(song);
     });
     part(root, '#lib-close').addEventListener('click', () => this.close());
@@ -138,14 +140,17 @@ export class LibraryView {
     else this.pager.invalidate(); // fetched when the panel opens
   }
 
-  /** Draws on the next animation frame; many calls in one frame draw once. */
+  /** Draws in a task of its own; many calls in one task draw once. Not on an animation
+   * frame: on a weak GPU the page draws one frame a second or less, and the list must not
+   * wait for the renderer (found by the library screenshot on SwiftShader: a sort showed
+   * the old order for seconds). */
   draw(): void {
     if (this.drawQueued) return;
     this.drawQueued = true;
-    requestAnimationFrame(() => {
+    setTimeout(() => {
       this.drawQueued = false;
       this.render();
-    });
+    }, 0);
   }
 
   private render(): void {
@@ -267,6 +272,8 @@ export class LibraryView {
     row.setAttribute('aria-rowindex', String(i + 2)); // the header is row 1
     row.setAttribute('aria-selected', String(current));
     row.title = s ? [s.title, s.artist, s.album].filter(Boolean).join(' — ') : '';
+    if (s) row.dataset.id = s.id;
+    else delete row.dataset.id;
     const cells = row.children as HTMLCollectionOf<HTMLElement>;
     COLUMNS.forEach((col, c) => {
       cells[c].textContent = s ? col.text(s) : c === 0 ? '…' : '';

@@ -104,7 +104,7 @@ impl AppState {
         library::remove_stale_incoming(&uploads);
         let library = Library::open(store_cfg)?;
         let demo = raybeat_core::audio::demo::demo_song();
-        library.add_demo("demo", "raybeat demo", demo.audio.clone(), config.data_dir.join("demo.wav"))?;
+        library.add_demo("demo", "raybeat demo", &demo.audio, config.data_dir.join("demo.wav"))?;
         // Every stored song is served at once; the folders are compared with the store in
         // the background (a stat per unchanged file), then the music folder is watched.
         start_scans(&library, config.music_dir.clone(), uploads);

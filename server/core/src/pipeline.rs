@@ -93,6 +93,17 @@ impl LivePipeline {
         self.pending.drain(..used);
     }
 
+    /// The mood tracker (the whole-song analysis records its frame features).
+    pub fn mood_mut(&mut self) -> &mut MoodTracker {
+        &mut self.mood
+    }
+
+    /// Mono samples not yet given to the mood tracker (at most a frame's worth, and after
+    /// [`finish`](Self::finish) what lies beyond the last frame's end).
+    pub fn unfed_mono(&self) -> &[f32] {
+        &self.pending
+    }
+
     pub fn set_lock_bpm(&mut self, bpm: Option<f32>) {
         self.analyzer.set_lock_bpm(bpm);
     }

@@ -6,7 +6,7 @@
 
 use crate::audio::analyzer::{trim_beats_after_the_music, AnalyzerConfig};
 use crate::frame::ParamFrame;
-use crate::mood::frames::{FrameExtractor, FrameFeatures};
+use crate::mood::frames::FrameFeatures;
 use crate::mood::window_tempo::TempoReading;
 use crate::mood::SongMood;
 use crate::pipeline::LivePipeline;
@@ -39,14 +39,12 @@ pub struct SongAnalyzer {
     fps: f32,
     channels: usize,
     sample_rate: u32,
-    /// Song mood: frame features of the mono mix, and each frame's tempo reading.
-    extractor: FrameExtractor,
+    /// Song mood: the mood tracker's frame features of the mono mix (recorded, not computed
+    /// twice), and each frame's tempo reading.
     mood_frames: Vec<FrameFeatures>,
     tempo: Vec<TempoReading>,
-    /// Interleaved samples of an incomplete sample frame, for the next push.
-    carry: Vec<f32>,
-    mono: Vec<f32>,
-    mono_len: u64,
+    /// Interleaved samples pushed.
+    samples_in: u64,
     beats: Vec<f64>,
     onsets: Vec<f64>,
     /// Indices (into `beats`, before trimming) of the beats the tracker put at a bar start.
@@ -58,17 +56,16 @@ pub struct SongAnalyzer {
 
 impl SongAnalyzer {
     pub fn new(sample_rate: u32, channels: u16, cfg: &AnalyzerConfig) -> Result<Self> {
+        let mut live = LivePipeline::new(sample_rate, channels, cfg.clone())?;
+        live.mood_mut().record_features();
         Ok(SongAnalyzer {
-            live: LivePipeline::new(sample_rate, channels, cfg.clone())?,
+            live,
             fps: cfg.fps,
             channels: channels.max(1) as usize,
             sample_rate,
-            extractor: FrameExtractor::new(sample_rate),
             mood_frames: Vec::new(),
             tempo: Vec::new(),
-            carry: Vec::new(),
-            mono: Vec::new(),
-            mono_len: 0,
+            samples_in: 0,
             beats: Vec::new(),
             onsets: Vec::new(),
             downbeat_beats: Vec::new(),
@@ -84,14 +81,14 @@ impl SongAnalyzer {
 
     /// Song seconds analysed so far.
     pub fn seconds(&self) -> f64 {
-        self.mono_len as f64 / self.sample_rate.max(1) as f64
+        self.mono_len() as f64 / self.sample_rate.max(1) as f64
     }
 
     /// Analyses the next interleaved samples (any chunk size); each frame they complete goes
     /// to `out`, in order.
     pub fn push(&mut self, interleaved: &[f32], out: &mut dyn FnMut(ParamFrame)) {
         let frames = self.live.push(interleaved);
-        self.mix_to_mono(interleaved);
+        self.samples_in += interleaved.len() as u64;
         self.collect(frames, out);
     }
 
@@ -99,6 +96,13 @@ impl SongAnalyzer {
     pub fn finish(mut self, out: &mut dyn FnMut(ParamFrame)) -> SongSummary {
         let frames = self.live.finish();
         self.collect(frames, out);
+        // The tracker heard the audio up to the last frame's end; the song mood reads all of
+        // it, as the in-memory analysis does.
+        let tail = self.live.unfed_mono().to_vec();
+        let tracker = self.live.mood_mut();
+        tracker.push(&tail);
+        self.mood_frames.extend(tracker.take_features());
+        let frame_rate = tracker.frame_rate();
         let mut beats = std::mem::take(&mut self.beats);
         trim_beats_after_the_music(&mut beats, &self.onsets);
         let downbeats: Vec<f64> = self.downbeat_beats.iter().filter_map(|&i| beats.get(i).copied()).collect();
@@ -112,9 +116,9 @@ impl SongAnalyzer {
         self.confidences.sort_by(|a, b| a.total_cmp(b));
         let confidence = self.confidences.get(self.confidences.len() / 2).copied().unwrap_or(0.0);
         // Mood needs 2 s of audio, as [`crate::mood::song::mood_with_tempo`] checks.
-        let mood = if self.mono_len >= (self.sample_rate as f32 * 2.0) as u64 {
+        let mood = if self.mono_len() >= (self.sample_rate as f32 * 2.0) as u64 {
             let model = &crate::mood::model::ModelFile::shipped().weights;
-            crate::mood::song::mood_from_frames(&self.mood_frames, self.extractor.frame_rate(), model, &self.tempo, self.fps).ok()
+            crate::mood::song::mood_from_frames(&self.mood_frames, frame_rate, model, &self.tempo, self.fps).ok()
         } else {
             None
         };
@@ -133,22 +137,15 @@ impl SongAnalyzer {
         }
     }
 
-    /// The mono mix the song mood reads (whole sample frames; a split one waits in `carry`).
-    fn mix_to_mono(&mut self, interleaved: &[f32]) {
-        let (c, inv) = (self.channels, 1.0 / self.channels as f32);
-        self.carry.extend_from_slice(interleaved);
-        let whole = self.carry.len() / c * c;
-        self.mono.clear();
-        self.mono.extend(self.carry[..whole].chunks_exact(c).map(|f| f.iter().sum::<f32>() * inv));
-        self.carry.drain(..whole);
-        self.mono_len += self.mono.len() as u64;
-        let mood_frames = &mut self.mood_frames;
-        self.extractor.push(&self.mono, |f| mood_frames.push(f));
+    /// Whole sample frames pushed (the mono mix's length).
+    fn mono_len(&self) -> u64 {
+        self.samples_in / self.channels as u64
     }
 
     /// Records what the song-level results need from each frame, then hands it on.
     fn collect(&mut self, frames: Vec<ParamFrame>, out: &mut dyn FnMut(ParamFrame)) {
         self.beats.extend(self.live.take_beats());
+        self.mood_frames.extend(self.live.mood_mut().take_features());
         for f in frames {
             self.onsets.extend_from_slice(&f.onset_times);
             if f.beat.on_beat && f.beat.index >= 0 && (4.0 * f.beat.bar_phase + 1e-4).floor() == 0.0 {

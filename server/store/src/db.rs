@@ -286,3 +286,51 @@ fn put_row(conn: &Connection, s: &SongRow) -> DbResult<()> {
     )?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_new_file_gets_the_schema_and_a_newer_one_is_refused_unchanged() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("library.sqlite");
+        let db = Db::open(&path).unwrap();
+        assert!(db.all_songs().unwrap().is_empty());
+        drop(db);
+        // Opening again runs no migration twice.
+        let db = Db::open(&path).unwrap();
+        assert_eq!(db.integrity_check().unwrap(), "ok");
+        drop(db);
+        let conn = Connection::open(&path).unwrap();
+        conn.pragma_update(None, "user_version", SCHEMA_VERSION + 1).unwrap();
+        drop(conn);
+        let err = Db::open(&path).err().expect("a newer schema is refused").to_string();
+        assert!(err.contains(&format!("schema version {}", SCHEMA_VERSION + 1)), "{err}");
+        let conn = Connection::open(&path).unwrap();
+        let v: u32 = conn.pragma_query_value(None, "user_version", |r| r.get(0)).unwrap();
+        assert_eq!(v, SCHEMA_VERSION + 1, "the newer file is left as it was");
+    }
+
+    #[test]
+    fn a_song_round_trips_with_its_analysis_and_deleting_it_removes_its_frames() {
+        let dir = tempfile::tempdir().unwrap();
+        let db = Db::open(&dir.path().join("library.sqlite")).unwrap();
+        let mut row = SongRow::new("a-song".into(), SongKind::Library, "/music/a song.flac".into(), "A Song".into());
+        row.artist = Some("Someone".into());
+        row.track = Some(3);
+        row.status = Status::Ready;
+        row.analysis_key = Some("k".into());
+        row.result = Some(ResultColumns { tempo_bpm: 128.0, tempo_confidence: 0.9, key: Some("A minor".into()), camelot: Some("8A".into()), mood: Some("sad".into()), energy: Some(0.3), valence: Some(0.2), beats: 300, onsets: 400 });
+        db.put_song(&row).unwrap();
+        let summary = SongSummary { beats: vec![0.5, 1.0], downbeats: vec![0.5], onsets: vec![0.5], tempo_bpm: 120.0, confidence: 0.8, duration_s: 2.0, sample_rate: 44100, channels: 2, mood: None, frames: 2 };
+        let block = std::sync::Arc::new(StoredBlock { first_index: 0, frames: 2, raw_len: 3, data: vec![1, 2, 3] });
+        db.save_analysis(&row, &summary, &[block.clone()]).unwrap();
+        assert_eq!(db.all_songs().unwrap(), vec![row.clone()]);
+        assert_eq!(db.load_summary("a-song").unwrap(), Some(summary));
+        assert_eq!(db.load_blocks("a-song").unwrap(), vec![(*block).clone()]);
+        db.delete_song("a-song").unwrap();
+        assert!(db.load_blocks("a-song").unwrap().is_empty(), "frames go with their song");
+        assert_eq!(db.load_summary("a-song").unwrap(), None);
+    }
+}

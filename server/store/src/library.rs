@@ -186,7 +186,7 @@ pub struct Library {
     analyses: AtomicUsize,
     cache: Mutex<VecDeque<(String, Arc<SongFrames>)>>,
     /// The embedded demo's samples (analysed from memory, not from its WAV).
-    demo: Mutex<Option<Arc<DecodedAudio>>>,
+    demo: Mutex<Option<&'static DecodedAudio>>,
 }
 
 /// Song ids are `[a-z0-9][a-z0-9_-]*`, at most 96 bytes: safe in paths and URLs.
@@ -449,13 +449,13 @@ impl Library {
 
     /// Adds the embedded demo song (its WAV written to `wav_path` for the page's player).
     /// Analysed from memory, and only when its audio differs from what was stored.
-    pub fn add_demo(&self, id: &str, title: &str, audio: DecodedAudio, wav_path: PathBuf) -> Result<()> {
-        let wav = decode::encode_wav_i16(&audio);
+    pub fn add_demo(&self, id: &str, title: &str, audio: &'static DecodedAudio, wav_path: PathBuf) -> Result<()> {
+        let wav = decode::encode_wav_i16(audio);
         let hash = blake3::hash(&wav).to_hex().to_string();
         if std::fs::read(&wav_path).map(|b| b != wav).unwrap_or(true) {
             std::fs::write(&wav_path, &wav).map_err(|e| Error::io(&wav_path, e))?;
         }
-        *self.demo.lock().unwrap() = Some(Arc::new(audio));
+        *self.demo.lock().unwrap() = Some(audio);
         let (size, mtime) = stat(&wav_path).map_err(|e| Error::io(&wav_path, e))?;
         let mut idx = self.index.write().unwrap();
         let fresh = match idx.songs.get(id) {
@@ -652,7 +652,7 @@ impl Library {
             }
             Ok(())
         };
-        let demo = if row.kind == SongKind::Demo { self.demo.lock().unwrap().clone() } else { None };
+        let demo = if row.kind == SongKind::Demo { *self.demo.lock().unwrap() } else { None };
         if let Some(audio) = demo {
             expected_s.set(audio.duration_s());
             for c in audio.interleaved.chunks(1 << 14) {
@@ -729,10 +729,14 @@ impl Library {
         e.row = stored;
         e.growing = None;
         e.redo = false;
-        let st = e.row.status.clone();
+        let (st, kind) = (e.row.status.clone(), e.row.kind);
         drop(idx);
-        if st == Status::Ready {
-            self.cache_frames(&id, frames);
+        // A session playing the song reads the stored frames back (one read) when it hears
+        // "ready"; caching every analysed song here would fill the cache during a scan.
+        drop(frames);
+        if kind == SongKind::Demo && st == Status::Ready {
+            // Nothing more to analyse from memory.
+            self.demo.lock().unwrap().take();
         }
         self.send_progress(&id, &st);
     }

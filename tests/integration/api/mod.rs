@@ -1,3 +1,4 @@
 mod hostile;
+mod library;
 mod router;
 mod server;

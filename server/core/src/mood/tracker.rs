@@ -44,6 +44,10 @@ pub struct MoodTracker {
     frames_total: u64,
     latest: Option<Estimate>,
     selector: Selector,
+    /// Every frame's features since the last [`take_features`](Self::take_features), when
+    /// recording (the song mood reads the same features: computing them once saves a
+    /// quarter of a song's analysis).
+    recorded: Option<Vec<FrameFeatures>>,
 }
 
 impl MoodTracker {
@@ -66,6 +70,7 @@ impl MoodTracker {
             frames_total: 0,
             latest: None,
             selector: Selector::default(),
+            recorded: None,
         }
     }
 
@@ -106,10 +111,28 @@ impl MoodTracker {
         }
     }
 
+    /// Keep every frame's features for [`take_features`](Self::take_features).
+    pub fn record_features(&mut self) {
+        self.recorded.get_or_insert_with(Vec::new);
+    }
+
+    /// The features recorded since the last call (empty unless recording).
+    pub fn take_features(&mut self) -> Vec<FrameFeatures> {
+        self.recorded.as_mut().map(std::mem::take).unwrap_or_default()
+    }
+
+    /// Frames per second of the features.
+    pub fn frame_rate(&self) -> f32 {
+        self.extractor.frame_rate()
+    }
+
     /// Feed mono samples (any chunk size).
     pub fn push(&mut self, mono: &[f32]) {
         let mut new_frames = Vec::new();
         self.extractor.push(mono, |f| new_frames.push(f));
+        if let Some(r) = self.recorded.as_mut() {
+            r.extend_from_slice(&new_frames);
+        }
         for f in new_frames {
             self.window.push_back(f);
             if self.window.len() > self.window_frames {

@@ -152,29 +152,42 @@ fn make_folder(music: &Path, source: &Path, n: usize) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// One song analysed by a one-worker store in this process: seconds.
+/// Songs the one-worker baseline analyses (its time per song is the median gap between
+/// songs finishing, so the store's start-up is not counted as analysis).
+const BASELINE_SONGS: usize = 9;
+
+/// Seconds per song of a one-worker store in this process (the same code the server runs).
 fn single_song_s(source: &Path, root: &Path) -> anyhow::Result<f64> {
     let music = root.join("single-music");
     std::fs::create_dir_all(&music)?;
-    let p = music.join(source.file_name().context("source has no name")?);
-    if !p.exists() {
-        std::fs::hard_link(source, &p).or_else(|_| std::fs::copy(source, &p).map(|_| ()))?;
+    let ext = source.extension().and_then(|e| e.to_str()).unwrap_or("wav");
+    for i in 0..BASELINE_SONGS {
+        let p = music.join(format!("baseline-{i}.{ext}"));
+        if !p.exists() {
+            std::fs::hard_link(source, &p).or_else(|_| std::fs::copy(source, &p).map(|_| ()))?;
+        }
     }
     let mut cfg = StoreConfig::new(root.join("single-data"), raybeat_core::audio::AnalyzerConfig::default());
     cfg.workers = 1;
     let lib = Library::open(cfg)?;
     let t0 = Instant::now();
     raybeat_store::scan(&lib, &music, SongKind::Library)?;
+    let mut finished = Vec::new();
     loop {
         let s = lib.status();
-        if s.ready + s.failed == s.total {
+        let done = s.ready + s.failed;
+        while finished.len() < done {
+            finished.push(t0.elapsed().as_secs_f64());
+        }
+        if done == s.total {
             break;
         }
-        std::thread::sleep(Duration::from_millis(5));
+        std::thread::sleep(Duration::from_millis(1));
     }
-    let t = t0.elapsed().as_secs_f64();
     anyhow::ensure!(lib.status().failed == 0, "the source song failed to analyse: {:?}", lib.rows().first().and_then(|r| r.error.clone()));
-    Ok(t)
+    let mut gaps: Vec<f64> = finished.windows(2).map(|w| w[1] - w[0]).collect();
+    gaps.sort_by(|a, b| a.total_cmp(b));
+    Ok(if gaps.is_empty() { finished[0] } else { gaps[gaps.len() / 2] })
 }
 
 pub fn run(a: BenchLibraryArgs) -> anyhow::Result<()> {
@@ -202,8 +215,14 @@ pub fn run(a: BenchLibraryArgs) -> anyhow::Result<()> {
     let pid = server.child.id();
     let answer_first = server.started.elapsed().as_secs_f64();
     let rt = tokio::runtime::Runtime::new()?;
-    // A song at the end of the queue, played at once.
+    // A song at the end of the queue, played as soon as the scan has listed it (a user can
+    // only click what the list shows): how many songs were queued before it, and how long
+    // from `play` to its first analysed frame.
     let last = format!("song-{:05}", a.songs - 1);
+    while http_get(&server.addr, &format!("/api/songs/{last}")).map(|r| r.0 != 200).unwrap_or(true) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let queued_ahead = library_status(&server.addr).and_then(|s| s["queued"].as_u64()).unwrap_or(0);
     let played = rt.block_on(first_frame_s(&server.addr, &last)).ok();
     let mut memory = Vec::new();
     let mut ready_curve = Vec::new();
@@ -287,15 +306,15 @@ pub fn run(a: BenchLibraryArgs) -> anyhow::Result<()> {
     println!("raybeat bench library: {} songs ({} each, hard links), {workers} workers, {} cores", a.songs, source.display(), std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     println!("| measure | value |");
     println!("|---|---|");
-    println!("| single-song analysis (1 worker) | {single:.2} s |");
+    println!("| single-song analysis (1 worker, median of {} in a row) | {single:.3} s |", BASELINE_SONGS - 1);
     println!("| first scan: API answering | {answer_first:.2} s |");
     println!("| first scan: all {} songs ready (+ the demo) | {all_ready_s:.1} s |", a.songs);
     println!("| throughput during the scan | {songs_per_s:.2} songs/s ({audio_per_s:.0} s of audio a second) = {:.0}% of single-song speed x {workers} workers ({ideal:.2}/s) |", 100.0 * songs_per_s / ideal);
     println!("| resident memory: peak during the scan | {peak:.0} MB |");
     println!("| resident memory: steady after the scan | {steady:.0} MB |");
     match played {
-        Some(s) => println!("| song at the end of the queue, played: first analysed frame | {s:.2} s |"),
-        None => println!("| song at the end of the queue, played: first analysed frame | none within 60 s |"),
+        Some(s) => println!("| song at the end of the queue ({queued_ahead} queued), played: first analysed frame | {s:.2} s |"),
+        None => println!("| song at the end of the queue ({queued_ahead} queued), played: first analysed frame | none within 60 s |"),
     }
     println!("| restart: API answering | {:.2} s |", restart_answer.unwrap_or(f64::NAN));
     println!("| restart: every song ready | {:.2} s, {} songs analysed |", restart_ready.0, restart_ready.1);
@@ -310,7 +329,7 @@ pub fn run(a: BenchLibraryArgs) -> anyhow::Result<()> {
         let result = serde_json::json!({
             "songs": a.songs, "workers": workers, "source": source.display().to_string(), "single_song_s": single,
             "first_answer_s": answer_first, "all_ready_s": all_ready_s, "songs_per_s": songs_per_s, "throughput_ratio": songs_per_s / ideal,
-            "peak_rss_mb": peak, "steady_rss_mb": steady, "played_first_frame_s": played,
+            "peak_rss_mb": peak, "steady_rss_mb": steady, "played_first_frame_s": played, "played_queued_ahead": queued_ahead,
             "restart_answer_s": restart_answer, "restart_ready_s": restart_ready.0, "restart_analysed": restart_ready.1, "restart_rss_mb": restart_rss,
             "queries_ms": timings.iter().map(|(n, v)| serde_json::json!({"kind": n, "p50": percentile(v, 0.5), "p99": percentile(v, 0.99)})).collect::<Vec<_>>(),
             "db_mb": db_mb, "failed": failed, "command": super::chart::this_command(),
