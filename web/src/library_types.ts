@@ -2,10 +2,9 @@
 // Rust definitions (server/api/src/library.rs, ./generated/protocol.ts); the names below are
 // the page's views of them and the query's vocabulary (server/store/src/query.rs).
 
-import type { LibraryStatusJson, ServerMsg, SongInfo, SongPage } from './generated/protocol';
+import type { ServerMsg, SongInfo } from './generated/protocol';
 
-export type { SongInfo, SongPage };
-export type LibraryStatus = LibraryStatusJson;
+export type { LibraryStatus, SongInfo, SongPage } from './generated/protocol';
 export type SongKind = SongInfo['kind'];
 export type SongStatus = SongInfo['status'];
 export type MoodLabel = NonNullable<SongInfo['mood']>;

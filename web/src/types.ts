@@ -5,7 +5,7 @@
 
 export type { Beat, Camera, Groups, Mapping, Mood, ParamFrame, Visual } from './generated/frame';
 export { FRAME_VERSION, NUM_BANDS, WAVEFORM_POINTS } from './generated/frame';
-export type { ClientMsg, LibraryStatusJson, ParamsPatch, ParamsView, ServerMsg, SongInfo, SongPage } from './generated/protocol';
+export type { ClientMsg, LibraryStatus, ParamsPatch, ParamsView, ServerMsg, SongInfo, SongPage } from './generated/protocol';
 export { PROTOCOL_VERSION } from './generated/protocol';
 
 export interface ParamDef { name: string; min: number; max: number; default: number; unit?: string; description?: string }

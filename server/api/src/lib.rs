@@ -18,8 +18,8 @@ mod songs;
 mod ws;
 
 pub use error::{ApiError, ErrorBody};
-pub use library::{LibraryStatusJson, SongDetail, SongInfo, SongKind, SongPage};
-pub use raybeat_store::{Library, Status as SongStatus};
+pub use library::{SongDetail, SongInfo, SongKind, SongPage};
+pub use raybeat_store::{Library, LibraryStatus, Status as SongStatus};
 
 use raybeat_core::frame::ParamFrame;
 use axum::extract::{DefaultBodyLimit, State};

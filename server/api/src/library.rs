@@ -97,30 +97,7 @@ pub struct SongPage {
     pub offset: usize,
     pub limit: usize,
     pub songs: Vec<SongInfo>,
-    pub library: LibraryStatusJson,
-}
-
-/// The library's counts (`GET /api/library`, every page, the `library` WebSocket message).
-#[cfg_attr(test, derive(ts_rs::TS))]
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct LibraryStatusJson {
-    pub total: usize,
-    pub ready: usize,
-    pub analyzing: usize,
-    pub queued: usize,
-    pub failed: usize,
-    /// 0..1 over all songs.
-    pub progress: f32,
-    /// A folder scan is running.
-    pub scanning: bool,
-    /// Songs analysed since the server started (0 after a restart with nothing new).
-    pub analysed_since_start: usize,
-}
-
-impl From<LibraryStatus> for LibraryStatusJson {
-    fn from(s: LibraryStatus) -> Self {
-        LibraryStatusJson { total: s.total, ready: s.ready, analyzing: s.analyzing, queued: s.queued, failed: s.failed, progress: s.progress, scanning: s.scanning, analysed_since_start: s.analysed_since_start }
-    }
+    pub library: LibraryStatus,
 }
 
 /// Prefix of an upload's temporary file while its body arrives (`.incoming-*.part`).

@@ -24,7 +24,7 @@ use utoipa::OpenApi;
         super::fpga_scenes,
         super::fpga_socket,
     ),
-    components(schemas(super::library::SongInfo, super::library::SongDetail, super::library::SongPage, super::library::LibraryStatusJson, super::params::ParamsView, super::params::ParamsPut, super::params::ParamsPatch, super::params::SceneSettings, super::error::ErrorBody))
+    components(schemas(super::library::SongInfo, super::library::SongDetail, super::library::SongPage, raybeat_store::LibraryStatus, super::params::ParamsView, super::params::ParamsPut, super::params::ParamsPatch, super::params::SceneSettings, super::error::ErrorBody))
 )]
 pub struct ApiDoc;
 

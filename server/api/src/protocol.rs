@@ -57,7 +57,7 @@ pub enum ServerMsg<'a> {
     /// A song's analysis moved on (`status`: queued, analyzing, ready, failed).
     AnalysisProgress { song: &'a str, progress: f32, status: &'a str },
     /// The library's counts, at most twice a second while they change.
-    Library { library: &'a super::library::LibraryStatusJson },
+    Library { library: &'a raybeat_store::LibraryStatus },
     Error { code: &'a str, message: &'a str },
 }
 
@@ -75,7 +75,8 @@ mod tests {
     /// The page's WebSocket messages and the REST bodies they share (ts-rs); ParamFrame and
     /// Mapping come from the core crate's generated file.
     fn protocol_typescript() -> String {
-        use super::super::library::{LibraryStatusJson, SongInfo, SongPage};
+        use super::super::library::{SongInfo, SongPage};
+        use raybeat_store::LibraryStatus;
         use super::super::params::{ParamsPatch, ParamsView};
         use ts_rs::{Config, TS};
         fn decl<T: TS>(cfg: &Config) -> String {
@@ -93,7 +94,7 @@ mod tests {
             decl::<ParamsView>(&cfg),
             decl::<ParamsPatch>(&cfg),
             decl::<SongInfo>(&cfg),
-            decl::<LibraryStatusJson>(&cfg),
+            decl::<LibraryStatus>(&cfg),
             decl::<SongPage>(&cfg),
         ])
     }

@@ -4,8 +4,8 @@
 //! container), delete.
 
 use super::error::{clip, ApiError, ApiResult};
-use super::library::{incoming_path, LibraryStatusJson, SongDetail, SongInfo, SongKind, SongPage};
-use raybeat_store::{valid_id, Query, SortBy};
+use super::library::{incoming_path, SongDetail, SongInfo, SongKind, SongPage};
+use raybeat_store::{valid_id, LibraryStatus, Query, SortBy};
 use super::AppState;
 use axum::body::Body;
 use axum::extract::{Multipart, Path, Request, State};
@@ -75,7 +75,7 @@ pub async fn list_songs(State(st): State<AppState>, query: Result<axum::extract:
     let lib = st.library.clone();
     let page = tokio::task::spawn_blocking(move || {
         let (total, rows) = lib.query(&q);
-        SongPage { total, offset: q.offset, limit: q.limit, songs: rows.iter().map(|(r, s)| SongInfo::of(r, s)).collect(), library: lib.status().into() }
+        SongPage { total, offset: q.offset, limit: q.limit, songs: rows.iter().map(|(r, s)| SongInfo::of(r, s)).collect(), library: lib.status() }
     })
     .await
     .map_err(|e| ApiError::internal(e.to_string()))?;
@@ -83,14 +83,14 @@ pub async fn list_songs(State(st): State<AppState>, query: Result<axum::extract:
 }
 
 /// The library's counts: songs ready, queued, in analysis, failed, and a scan running.
-#[utoipa::path(get, path = "/api/library", responses((status = 200, body = LibraryStatusJson)))]
-pub async fn library_status(State(st): State<AppState>) -> Json<LibraryStatusJson> {
-    Json(st.library.status().into())
+#[utoipa::path(get, path = "/api/library", responses((status = 200, body = LibraryStatus)))]
+pub async fn library_status(State(st): State<AppState>) -> Json<LibraryStatus> {
+    Json(st.library.status())
 }
 
 /// Rescans the music folder now (the folder is also watched while the server runs).
-#[utoipa::path(post, path = "/api/library/rescan", responses((status = 202, body = LibraryStatusJson), (status = 409, description = "no music folder was given")))]
-pub async fn rescan(State(st): State<AppState>) -> ApiResult<(StatusCode, Json<LibraryStatusJson>)> {
+#[utoipa::path(post, path = "/api/library/rescan", responses((status = 202, body = LibraryStatus), (status = 409, description = "no music folder was given")))]
+pub async fn rescan(State(st): State<AppState>) -> ApiResult<(StatusCode, Json<LibraryStatus>)> {
     let Some(dir) = st.config.music_dir.clone() else {
         return Err(ApiError::new(StatusCode::CONFLICT, "no_music_folder", "the server was started without --music, so there is no folder to rescan"));
     };
@@ -100,7 +100,7 @@ pub async fn rescan(State(st): State<AppState>) -> ApiResult<(StatusCode, Json<L
             tracing::warn!("rescan of {} failed: {e}", dir.display());
         }
     });
-    let mut status: LibraryStatusJson = st.library.status().into();
+    let mut status: LibraryStatus = st.library.status();
     status.scanning = true;
     Ok((StatusCode::ACCEPTED, Json(status)))
 }

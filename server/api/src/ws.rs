@@ -13,7 +13,7 @@
 //! the last report with a monotonic clock and re-anchors on every report, so the song clock
 //! is the audio's and never a sum of frame deltas.
 
-use super::library::LibraryStatusJson;
+use raybeat_store::LibraryStatus;
 use raybeat_store::FrameCursor;
 use super::params::ParamsView;
 use super::protocol::{ClientMsg, ServerMsg, PROTOCOL_VERSION};
@@ -318,7 +318,7 @@ async fn session(socket: WebSocket, st: AppState, may_change: bool) {
     let mut last_heard = Instant::now();
     let mut library_ticker = tokio::time::interval(LIBRARY_EVERY);
     library_ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
-    let (mut library_dirty, mut last_library) = (false, None::<LibraryStatusJson>);
+    let (mut library_dirty, mut last_library) = (false, None::<LibraryStatus>);
     let mut others = RateLimit::new(OTHER_PROGRESS_PER_S);
 
     loop {
@@ -384,7 +384,7 @@ async fn session(socket: WebSocket, st: AppState, may_change: bool) {
             }
             _ = library_ticker.tick(), if library_dirty => {
                 library_dirty = false;
-                let status: LibraryStatusJson = s.st.library.status().into();
+                let status: LibraryStatus = s.st.library.status();
                 if last_library.as_ref() != Some(&status) {
                     s.send_ctl(&ServerMsg::Library { library: &status });
                     last_library = Some(status);

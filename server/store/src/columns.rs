@@ -295,30 +295,12 @@ impl Encoder {
             }
             w.bytes(idx);
         }
-        w.u32(self.preferred.0.values.len() as u32);
-        for list in &self.preferred.0.values {
-            w.u32(list.len() as u32);
-            for s in list {
-                w.str(s);
-            }
-        }
+        w.string_lists(&self.preferred.0.values);
         w.bytes(&self.preferred.1);
-        w.u32(self.lfo_names.0.values.len() as u32);
-        for list in &self.lfo_names.0.values {
-            w.u32(list.len() as u32);
-            for s in list {
-                w.str(s);
-            }
-        }
+        w.string_lists(&self.lfo_names.0.values);
         w.bytes(&self.lfo_names.1);
         w.planes(&self.lfo_values.iter().flat_map(|t| t.to_le_bytes()).collect::<Vec<u8>>(), 4);
-        w.u32(self.param_names.0.values.len() as u32);
-        for list in &self.param_names.0.values {
-            w.u32(list.len() as u32);
-            for s in list {
-                w.str(s);
-            }
-        }
+        w.string_lists(&self.param_names.0.values);
         w.bytes(&self.param_names.1);
         w.planes(&self.param_values.iter().flat_map(|t| t.to_le_bytes()).collect::<Vec<u8>>(), 4);
         w.bytes(&self.onset_counts);
@@ -363,6 +345,16 @@ impl Writer {
     }
     fn str(&mut self, s: &str) {
         self.bytes(s.as_bytes());
+    }
+    /// A table of string lists (preferred scenes, LFO names, parameter names).
+    fn string_lists<S: AsRef<str>>(&mut self, lists: &[Vec<S>]) {
+        self.u32(lists.len() as u32);
+        for list in lists {
+            self.u32(list.len() as u32);
+            for s in list {
+                self.str(s.as_ref());
+            }
+        }
     }
     /// Little-endian values of `width` bytes, written byte plane by byte plane.
     fn planes(&mut self, b: &[u8], width: usize) {

@@ -84,8 +84,10 @@ pub struct ProgressEvent {
     pub status: &'static str,
 }
 
-/// Counts over the whole library.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+/// The library's counts (`GET /api/library`, every page of `GET /api/songs`, the `library`
+/// WebSocket message).
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, utoipa::ToSchema)]
 pub struct LibraryStatus {
     pub total: usize,
     pub ready: usize,

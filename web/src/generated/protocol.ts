@@ -13,7 +13,7 @@ export type ClientMsg = { "type": "hello", v: number, client?: string, } | { "ty
 /**
  * Server to client.
  */
-export type ServerMsg = { "type": "hello", v: number, server: string, fps: number, frame_version: number, } | { "type": "frame", song: string, playing: boolean, sent_at_ms: number, globals: Array<number>, frame: ParamFrame, } | { "type": "params_changed", params: ParamsView, } | { "type": "analysis_progress", song: string, progress: number, status: string, } | { "type": "library", library: LibraryStatusJson, } | { "type": "error", code: string, message: string, };
+export type ServerMsg = { "type": "hello", v: number, server: string, fps: number, frame_version: number, } | { "type": "frame", song: string, playing: boolean, sent_at_ms: number, globals: Array<number>, frame: ParamFrame, } | { "type": "params_changed", params: ParamsView, } | { "type": "analysis_progress", song: string, progress: number, status: string, } | { "type": "library", library: LibraryStatus, } | { "type": "error", code: string, message: string, };
 
 /**
  * What `GET /api/params` returns and `params_changed` carries: the active scene's view.
@@ -56,19 +56,16 @@ camelot: string | null,
 mood: "happy" | "sad" | "angry" | null, energy: number | null, valence: number | null, beats: number | null, onsets: number | null, error: string | null, audio_url: string, };
 
 /**
- * The library's counts (`GET /api/library`, every page, the `library` WebSocket message).
+ * The library's counts (`GET /api/library`, every page of `GET /api/songs`, the `library`
+ * WebSocket message).
  */
-export type LibraryStatusJson = { total: number, ready: number, analyzing: number, queued: number, failed: number,
+export type LibraryStatus = { total: number, ready: number, analyzing: number, queued: number, failed: number,
 /**
- * 0..1 over all songs.
+ * 0..1 over all songs (a song in analysis counts by its fraction).
  */
-progress: number,
+progress: number, scanning: boolean,
 /**
- * A folder scan is running.
- */
-scanning: boolean,
-/**
- * Songs analysed since the server started (0 after a restart with nothing new).
+ * Analyses started since the server started (0 after a restart with nothing new).
  */
 analysed_since_start: number, };
 
@@ -79,4 +76,4 @@ export type SongPage = {
 /**
  * Songs matching the query (all pages).
  */
-total: number, offset: number, limit: number, songs: Array<SongInfo>, library: LibraryStatusJson, };
+total: number, offset: number, limit: number, songs: Array<SongInfo>, library: LibraryStatus, };
