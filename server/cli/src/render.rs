@@ -167,7 +167,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     };
     let n = (total * args.fps as f64).round().max(1.0) as u64;
     let bar = ProgressBar::new(n);
-    bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {pos}/{len} frames, eta {eta}").expect("static template"));
+    bar.set_style(ProgressStyle::with_template("{msg} {bar:40} {pos}/{len} frames, {per_sec}, {eta} left").expect("static template"));
     bar.set_message(format!("rendering {}", def.name));
 
     let tmp_wav = std::env::temp_dir().join(format!("raybeat-audio-{}.wav", std::process::id()));
@@ -177,17 +177,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             None
         }
         Output::Mp4(path) => {
+            // The clip's own interval of the song: its first frame shows --start.
             let audio = match &song {
                 Some(s) => {
                     std::fs::write(&tmp_wav, &s.wav).map_err(|e| Error::io(&tmp_wav, e))?;
-                    Some(tmp_wav.as_path())
+                    Some((tmp_wav.as_path(), args.start))
                 }
                 None => None,
             };
-            // Mux only the rendered span of the audio: video starts at --start.
-            if args.start > 0.0 && audio.is_some() {
-                eprintln!("note: --start > 0 muxes the song from its beginning; trim with ffmpeg -ss if needed");
-            }
             Some(video::FfmpegWriter::start(path, w, h, args.fps, audio)?)
         }
         Output::Png(_) => unreachable!("handled above"),

@@ -33,13 +33,16 @@ pub struct FfmpegWriter {
 }
 
 impl FfmpegWriter {
-    pub fn start(path: &Path, width: u32, height: u32, fps: u32, audio: Option<&Path>) -> Result<FfmpegWriter> {
+    /// `audio`: a file to mux and the second of it the video's first frame shows (a clip
+    /// from `--start 40` gets the sound from 40 s, not from the song's beginning).
+    pub fn start(path: &Path, width: u32, height: u32, fps: u32, audio: Option<(&Path, f64)>) -> Result<FfmpegWriter> {
         check_ffmpeg()?;
         let mut cmd = Command::new(ffmpeg_program());
         cmd.args(["-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba"])
             .args(["-s", &format!("{width}x{height}"), "-r", &fps.to_string(), "-i", "-"]);
-        if let Some(a) = audio {
-            cmd.arg("-i").arg(a).args(["-map", "0:v", "-map", "1:a", "-c:a", "aac", "-b:a", "192k", "-shortest"]);
+        if let Some((a, from_s)) = audio {
+            // -ss before -i seeks the input: on a WAV that is exact to the sample.
+            cmd.args(["-ss", &format!("{:.6}", from_s.max(0.0))]).arg("-i").arg(a).args(["-map", "0:v", "-map", "1:a", "-c:a", "aac", "-b:a", "192k", "-shortest"]);
         }
         // yuv420p needs even sizes: pad by one pixel where needed.
         cmd.args(["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "veryfast", "-crf", "18", "-pix_fmt", "yuv420p"])

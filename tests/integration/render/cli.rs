@@ -119,3 +119,45 @@ fn bad_render_arguments_exit_with_code_2_and_say_why() {
         assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
     }
 }
+
+/// Best normalised correlation of `clip` against `song` starting within `max_lag` samples of `at`.
+fn best_correlation(clip: &[f32], song: &[f32], at: usize, max_lag: usize) -> f64 {
+    let energy = |x: &[f32]| x.iter().map(|v| (*v as f64).powi(2)).sum::<f64>().sqrt();
+    let ec = energy(clip);
+    (at.saturating_sub(max_lag)..at + max_lag)
+        .step_by(2)
+        .filter(|s| s + clip.len() <= song.len())
+        .map(|s| {
+            let part = &song[s..s + clip.len()];
+            let dot: f64 = clip.iter().zip(part).map(|(a, b)| *a as f64 * *b as f64).sum();
+            dot / (ec * energy(part)).max(1e-12)
+        })
+        .fold(f64::MIN, f64::max)
+}
+
+#[test]
+fn a_clip_from_the_middle_of_a_song_carries_the_sound_of_its_own_interval() {
+    if Command::new("ffmpeg").arg("-version").output().is_err() {
+        eprintln!("SKIPPED: ffmpeg not installed");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("clip.mp4");
+    let o = raybeat(&["render", "--scene", "synthwave", "--demo", "--size", "32x18", "--fps", "10", "--start", "40", "--duration", "1.5", "--out", out.to_str().unwrap()], &[]);
+    if no_adapter(&o) {
+        return;
+    }
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The clip's sound, as mono 44.1 kHz f32.
+    let pcm = Command::new("ffmpeg").args(["-v", "error", "-i"]).arg(&out).args(["-ac", "1", "-ar", "44100", "-f", "f32le", "-"]).output().unwrap();
+    assert!(pcm.status.success());
+    let clip: Vec<f32> = pcm.stdout.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+    assert!(clip.len() > 44_100, "{} samples of sound", clip.len());
+    let song = raybeat_core::audio::demo_song().audio.mono();
+    // Half a second from 0.2 s into the clip (past the AAC encoder's priming).
+    let piece = &clip[8_820..8_820 + 22_050];
+    let at_40 = best_correlation(piece, &song, (40.2 * 44_100.0) as usize, 4_096);
+    let at_0 = best_correlation(piece, &song, (0.2 * 44_100.0) as usize, 4_096);
+    assert!(at_40 > 0.9, "the clip does not sound like the song at 40 s (correlation {at_40:.3})");
+    assert!(at_0 < 0.5, "the clip sounds like the song's beginning (correlation {at_0:.3})");
+}
