@@ -4,6 +4,7 @@ import { initGpu } from './gpu';
 import { FrameSocket } from './net';
 import { Player } from './player';
 import { createRenderer, setRenderScale, type Renderer } from './renderer';
+import { LADDER, QualityController } from './quality';
 import { fpgaSceneFor, loadFpgaScenes, startFpgaView, type FpgaSceneTable } from './fpga';
 import { isTypingTarget } from './keys';
 import { LibraryView } from './library_view';
@@ -200,27 +201,44 @@ try {
   showGpuError(e instanceof Error ? e.message : String(e));
 }
 
+// The quality controller holds the target frame rate (`?fps=30` sets it; `?quality=high`
+// pins a level, e.g. for screenshots) by moving along the ladder in quality.ts.
+const query = new URLSearchParams(location.search);
+const quality = new QualityController({ target: Number(query.get('fps')) || 60 });
+const pinned = LADDER.findIndex((l) => l.name === query.get('quality'));
+if (pinned >= 0) quality.index = pinned;
+const applyQuality = () => {
+  setRenderScale(quality.level.scale);
+  if (renderer) renderer.level = quality.level;
+};
+applyQuality();
 let fpsCount = 0;
 let fpsShown = 0;
 let fpsSince = performance.now();
+if (renderer) {
+  renderer.onFrameDone = (gpuMs, at) => {
+    fpsCount++;
+    if (pinned < 0 && quality.frame(at, gpuMs)) applyQuality();
+  };
+}
 const loop = (now: number) => {
   player.tick(now);
   const d = socket.frames.at(player.displayTime());
   if (d) {
     const frame = d.frame;
     if (renderer) renderer.draw(frame, d.globals);
+    else fpsCount++;
     drawSpectrum(frame);
-    fpsCount++;
     if (now - fpsSince > 1000) {
       fpsShown = (fpsCount * 1000) / (now - fpsSince);
       fpsCount = 0;
       fpsSince = now;
     }
-    updateReadouts(frame, el.audio.duration, fpsShown, socket.lagMs);
+    updateReadouts(frame, el.audio.duration, fpsShown, socket.lagMs, renderer ? `${quality.level.name} ×${quality.level.scale}` : '');
   }
   requestAnimationFrame(loop);
 };
 requestAnimationFrame(loop);
 
 // Hooks for the browser test (tests/browser.test.ts) and for people poking in the console.
-Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, selectSong, refreshSongs, library, setRenderScale } });
+Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, selectSong, refreshSongs, library, setRenderScale, quality } });

@@ -12,6 +12,7 @@ import manifestJson from '../../shaders/manifest.json';
 import type { Catalog, ParamFrame } from './types';
 import type { Gpu } from './gpu';
 import { G, G_FLOATS, GLOBALS_FLOATS, GLOBALS_SIZE, type GlobalsField } from './generated/globals';
+import { applyLevel, type Level as QualityLevel } from './quality';
 
 const sources = import.meta.glob('../../shaders/**/*.wgsl', { query: '?raw', import: 'default', eager: true }) as Record<string, string>;
 
@@ -124,12 +125,17 @@ interface Targets {
 }
 
 export interface Renderer {
-  /** Draws `frame` (with the server-packed `globals`) onto the canvas. */
-  draw(frame: ParamFrame, globals: number[]): void;
+  /** Draws `frame` (with the server-packed `globals`) onto the canvas; false (and nothing
+   * drawn) while the previous frame is still on the GPU. */
+  draw(frame: ParamFrame, globals: number[]): boolean;
   /** Renders off-screen at w x h and returns the RGBA8 bytes (tests compare with headless). */
   capture(frame: ParamFrame, globals: number[], w: number, h: number): Promise<Uint8Array>;
   /** Frame time of the last draw in ms (CPU side submit to queue done). */
   lastGpuMs: number;
+  /** The quality ladder's level for the page's draws (none: the scene's own look). */
+  level: QualityLevel | undefined;
+  /** Called when a drawn frame has finished on the GPU: its GPU time and the time it finished. */
+  onFrameDone: ((gpuMs: number, at: number) => void) | undefined;
 }
 
 const ceilDiv = (a: number, b: number) => Math.floor((a + b - 1) / b);
@@ -244,8 +250,11 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     return [ceilDiv(t.width, tile), ceilDiv(t.height, tile)];
   };
 
-  const encodePasses = (frame: ParamFrame, g: number[], t: Targets): GPUCommandEncoder => {
+  const encodePasses = (frame: ParamFrame, g: number[], t: Targets, level?: QualityLevel): GPUCommandEncoder => {
     packed.set(g.slice(0, GLOBALS_FLOATS));
+    // The quality ladder's level (the page's own draws; a capture is the full quality the
+    // headless renderer draws, so the two stay comparable).
+    if (level) applyLevel(packed, level);
     // Only the canvas size is the page's own: resolution and the pixel angle (docs/render.md).
     packed[G.resolution + 0] = t.width;
     packed[G.resolution + 1] = t.height;
@@ -271,9 +280,15 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     return enc;
   };
 
+  let inFlight = false;
   const r: Renderer = {
     lastGpuMs: 0,
+    level: undefined,
+    onFrameDone: undefined,
     draw(frame, g) {
+      // One frame on the GPU at a time: a slow GPU draws fewer frames instead of queueing
+      // them (a queue of frames is what froze the page: input waited behind it).
+      if (inFlight) return false;
       const dpr = Math.min(window.devicePixelRatio || 1, 2);
       const w = Math.max(1, Math.floor(canvas.clientWidth * dpr * renderScale));
       const h = Math.max(1, Math.floor(canvas.clientHeight * dpr * renderScale));
@@ -282,11 +297,18 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
         canvas.height = h;
       }
       const t = ensureTargets(w, h);
-      const enc = encodePasses(frame, g, t);
+      const enc = encodePasses(frame, g, t, r.level);
       enc.copyTextureToTexture({ texture: t.ldr }, { texture: gpu.context.getCurrentTexture() }, [w, h]);
       const t0 = performance.now();
       device.queue.submit([enc.finish()]);
-      void device.queue.onSubmittedWorkDone().then(() => (r.lastGpuMs = performance.now() - t0));
+      inFlight = true;
+      void device.queue.onSubmittedWorkDone().then(() => {
+        const done = performance.now();
+        inFlight = false;
+        r.lastGpuMs = done - t0;
+        r.onFrameDone?.(r.lastGpuMs, done);
+      });
+      return true;
     },
     async capture(frame, g, w, h) {
       const t = ensureTargets(w, h);
@@ -310,5 +332,5 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
 /** Render resolution relative to the canvas (software adapters need fewer pixels). */
 export let renderScale = 0.5;
 export function setRenderScale(s: number): void {
-  renderScale = Math.min(1, Math.max(0.1, s));
+  renderScale = Math.min(1, Math.max(0.05, s));
 }

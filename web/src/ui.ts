@@ -98,12 +98,12 @@ export function renderParams(scene: SceneDef, view: ParamsView, onChange: (name:
 }
 
 /** Live readouts from the frame on screen (values the rig resolved show in the panel). */
-export function updateReadouts(f: ParamFrame, duration: number, fps: number, lagMs: number): void {
+export function updateReadouts(f: ParamFrame, duration: number, fps: number, lagMs: number, quality = ''): void {
   el.bpm.textContent = f.beat.bpm ? f.beat.bpm.toFixed(1) : '–';
   el.beatDot.style.opacity = String(0.15 + 0.85 * f.beat.pulse);
   el.mood.textContent = f.mood.label === 'unknown' ? 'mood …' : `${f.mood.label} · E ${f.mood.energy.toFixed(2)} V ${f.mood.valence.toFixed(2)}`;
   el.mood.className = `badge mood-${f.mood.label}`;
-  el.stats.textContent = `${fps.toFixed(0)} fps · lag ${lagMs.toFixed(0)} ms`;
+  el.stats.textContent = `${fps.toFixed(0)} fps${quality ? ` · ${quality}` : ''} · lag ${lagMs.toFixed(0)} ms`;
   el.clock.textContent = `${fmt(el.audio.currentTime)} / ${fmt(duration || 0)}`;
   if (duration > 0 && document.activeElement !== el.seek) el.seek.value = String(el.audio.currentTime / duration);
   for (const wrap of el.params.children) {

@@ -1,0 +1,118 @@
+// The quality ladder and its controller: the page picks the level (render scale, march step
+// cap and hit threshold, shading features) that holds a target frame rate on the GPU it
+// has, so a weak GPU (SwiftShader, an old integrated chip) gets a coarse picture that moves
+// instead of a fine one that freezes the page. Pure logic: the renderer applies a level to
+// the Globals it uploads, main.ts feeds the controller each finished frame's times.
+
+import { G } from './generated/globals';
+
+export interface Level {
+  name: string;
+  /** Render resolution relative to the canvas. */
+  scale: number;
+  /** Cap on the march's step count (the scene's own cap when lower). */
+  maxSteps: number;
+  /** Floor on the hit threshold, pixel footprints (coarser levels stop earlier). */
+  hitPx: number;
+  /** Cap on reflection bounces. */
+  reflections: number;
+  shadows: boolean;
+  ao: boolean;
+  /** The cone prepass (at a few thousand pixels its dispatch costs more than it saves). */
+  cone: boolean;
+}
+
+/** From finest to coarsest; `medium` is the page's old fixed setting (scale 0.5, the scene's own look). */
+export const LADDER: readonly Level[] = [
+  { name: 'ultra', scale: 1.0, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true },
+  { name: 'high', scale: 0.75, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true },
+  { name: 'medium', scale: 0.5, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true },
+  { name: 'low', scale: 0.4, maxSteps: 128, hitPx: 1, reflections: 1, shadows: true, ao: false, cone: true },
+  { name: 'lower', scale: 0.3, maxSteps: 96, hitPx: 1.5, reflections: 0, shadows: false, ao: false, cone: true },
+  { name: 'minimal', scale: 0.2, maxSteps: 64, hitPx: 2, reflections: 0, shadows: false, ao: false, cone: false },
+  { name: 'lowest', scale: 0.12, maxSteps: 48, hitPx: 3, reflections: 0, shadows: false, ao: false, cone: false },
+];
+
+export const MEDIUM = LADDER.findIndex((l) => l.name === 'medium');
+
+/** Writes `level` over the Globals the server packed (march and shading fields only). */
+export function applyLevel(packed: Float32Array, level: Level): void {
+  packed[G.march + 0] = Math.min(packed[G.march + 0], level.maxSteps);
+  packed[G.march + 1] = Math.max(packed[G.march + 1], level.hitPx);
+  packed[G.shading + 0] = Math.min(packed[G.shading + 0], level.reflections);
+  if (!level.shadows) packed[G.shading + 1] = 0;
+  if (!level.ao) packed[G.shading + 2] = 0;
+  if (!level.cone) packed[G.cone + 1] = 0;
+}
+
+export interface ControllerOptions {
+  /** Frames per second to hold. */
+  target: number;
+  /** Level index to start at. */
+  start: number;
+  /** After a change, measure this long before the next (ms): hysteresis against flicker. */
+  holdMs: number;
+  /** Step up only after the GPU took under this share of the frame budget for `upAfterMs`. */
+  upShare: number;
+  upAfterMs: number;
+}
+
+export const DEFAULTS: ControllerOptions = { target: 60, start: MEDIUM, holdMs: 700, upShare: 0.45, upAfterMs: 3000 };
+
+/**
+ * Picks the level from measured frames. Down: when the frame rate over the last hold period
+ * is under 85% of the target, by as many levels as the shortfall needs (each level is
+ * about 1.5-2x cheaper), so a page at 1 fps reaches its level in seconds, not minutes. Up:
+ * one level after the GPU stayed well inside the budget for `upAfterMs`.
+ */
+export class QualityController {
+  readonly opts: ControllerOptions;
+  index: number;
+  private since: number | null = null;
+  private frames = 0;
+  private gpuMax = 0;
+  private fastSince: number | null = null;
+
+  constructor(opts: Partial<ControllerOptions> = {}) {
+    this.opts = { ...DEFAULTS, ...opts };
+    this.index = Math.min(LADDER.length - 1, Math.max(0, this.opts.start));
+  }
+
+  get level(): Level {
+    return LADDER[this.index];
+  }
+
+  /** A frame finished at `now` (ms) after `gpuMs` of GPU work; true when the level changed. */
+  frame(now: number, gpuMs: number): boolean {
+    if (this.since === null) {
+      this.since = now;
+      this.frames = 0;
+      this.gpuMax = 0;
+      return false;
+    }
+    this.frames++;
+    this.gpuMax = Math.max(this.gpuMax, gpuMs);
+    const elapsed = now - this.since;
+    const budget = 1000 / this.opts.target;
+    // Fast frames: count how long the GPU has had room to spare.
+    if (gpuMs < this.opts.upShare * budget) this.fastSince ??= now;
+    else this.fastSince = null;
+    if (elapsed < this.opts.holdMs) return false;
+    const fps = (this.frames * 1000) / elapsed;
+    let next = this.index;
+    if (fps < 0.85 * this.opts.target) {
+      // Each level costs roughly half the one above (the scale's pixels, fewer steps).
+      const steps = Math.max(1, Math.round(Math.log2(this.opts.target / Math.max(fps, 0.1)) / 1.2));
+      next = Math.min(LADDER.length - 1, this.index + steps);
+    } else if (this.fastSince !== null && now - this.fastSince >= this.opts.upAfterMs && this.gpuMax < this.opts.upShare * budget) {
+      next = Math.max(0, this.index - 1);
+      this.fastSince = null;
+    }
+    this.since = now;
+    this.frames = 0;
+    this.gpuMax = 0;
+    if (next === this.index) return false;
+    this.index = next;
+    return true;
+  }
+}
