@@ -213,3 +213,26 @@ async fn a_message_over_the_limit_gets_close_1009_with_a_reason() {
     assert_eq!(u16::from(frame.code), 1009);
     assert!(frame.reason.contains("2 MB"), "{}", frame.reason);
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_library_counts_reach_every_session_as_they_change() {
+    let (t, url) = start().await;
+    let mut ws = connect(&url).await;
+    next_of(&mut ws, "hello", Duration::from_secs(5)).await;
+    let (status, _, _) = common::call(&t.state, common::multipart("new song.wav", &common::small_wav(2.5))).await;
+    assert_eq!(status, axum::http::StatusCode::CREATED);
+    // The counts come as they change (at most twice a second) until the upload is ready.
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let mut seen = 0;
+    loop {
+        let m = next_of(&mut ws, "library", deadline.saturating_duration_since(Instant::now())).await;
+        seen += 1;
+        let l = &m["library"];
+        assert_eq!(l["total"], 2, "{m}");
+        if l["ready"] == 2 {
+            assert_eq!((l["queued"].as_u64(), l["analyzing"].as_u64()), (Some(0), Some(0)));
+            break;
+        }
+    }
+    assert!(seen >= 1);
+}

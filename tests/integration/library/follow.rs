@@ -112,3 +112,32 @@ fn the_played_song_jumps_the_queue_and_has_frames_before_its_analysis_ends() {
     assert!(ready_before <= 2, "{ready_before} songs queued ahead finished first: the played song did not jump the queue");
     assert!(saw_growing, "no frames were served while the played song was analysed");
 }
+
+#[test]
+fn a_songs_title_artist_album_and_track_come_from_its_tags() {
+    if std::process::Command::new("ffmpeg").arg("-version").output().is_err() {
+        eprintln!("SKIPPED: ffmpeg not installed");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (music, data) = (dir.path().join("music"), dir.path().join("data"));
+    std::fs::create_dir_all(&music).unwrap();
+    let wav = dir.path().join("src.wav");
+    write_song(&wav, 10.0, 3.0);
+    let st = std::process::Command::new("ffmpeg")
+        .args(["-loglevel", "error", "-y", "-i"])
+        .arg(&wav)
+        .args(["-c:a", "libmp3lame", "-metadata", "title=Café del Mar", "-metadata", "artist=Energy 52", "-metadata", "album=Ibiza", "-metadata", "track=7"])
+        .arg(music.join("01 file name.mp3"))
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let lib = open(&data, 1);
+    raybeat_store::scan(&lib, &music, SongKind::Library).unwrap();
+    settle(&lib, Duration::from_secs(120));
+    let r = lib.row("01-file-name").expect("the id comes from the file name");
+    assert_eq!(r.status, Status::Ready, "{:?}", r.error);
+    assert_eq!(r.title, "Café del Mar");
+    assert_eq!((r.artist.as_deref(), r.album.as_deref(), r.track), (Some("Energy 52"), Some("Ibiza"), Some(7)));
+    assert_eq!(r.container.map(|c| c.extension()), Some("mp3"));
+}
