@@ -393,7 +393,7 @@ impl<'a> Reader<'a> {
     }
     fn planes(&mut self, width: usize) -> Result<Vec<u8>, CorruptBlock> {
         let n = self.u32()? as usize;
-        if n % width != 0 {
+        if !n.is_multiple_of(width) {
             return Err(corrupt("a column's length is not a whole number of values"));
         }
         let src = self.take(n)?;

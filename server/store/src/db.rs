@@ -325,7 +325,7 @@ mod tests {
         db.put_song(&row).unwrap();
         let summary = SongSummary { beats: vec![0.5, 1.0], downbeats: vec![0.5], onsets: vec![0.5], tempo_bpm: 120.0, confidence: 0.8, duration_s: 2.0, sample_rate: 44100, channels: 2, mood: None, frames: 2 };
         let block = std::sync::Arc::new(StoredBlock { first_index: 0, frames: 2, raw_len: 3, data: vec![1, 2, 3] });
-        db.save_analysis(&row, &summary, &[block.clone()]).unwrap();
+        db.save_analysis(&row, &summary, std::slice::from_ref(&block)).unwrap();
         assert_eq!(db.all_songs().unwrap(), vec![row.clone()]);
         assert_eq!(db.load_summary("a-song").unwrap(), Some(summary));
         assert_eq!(db.load_blocks("a-song").unwrap(), vec![(*block).clone()]);

@@ -38,6 +38,6 @@ pub fn watch(lib: Weak<Library>, dir: PathBuf) -> notify::Result<()> {
                 }
             }
         })
-        .map_err(|e| notify::Error::io(e))?;
+        .map_err(notify::Error::io)?;
     Ok(())
 }

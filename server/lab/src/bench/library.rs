@@ -253,7 +253,8 @@ pub fn run(a: BenchLibraryArgs) -> anyhow::Result<()> {
 
     eprintln!("queries ...");
     let mut timings: Vec<(&str, Vec<f64>)> = Vec::new();
-    let kinds: [(&str, Box<dyn Fn(usize) -> String>); 4] = [
+    type PathOf<'a> = Box<dyn Fn(usize) -> String + 'a>;
+    let kinds: [(&str, PathOf); 4] = [
         ("search", Box::new(|i| format!("/api/songs?q=song-{:03}&limit=100", i % 1000))),
         ("sort by BPM", Box::new(|i| format!("/api/songs?sort=bpm&order=desc&offset={}&limit=100", (i * 97) % a.songs.max(1)))),
         ("sort by key", Box::new(|i| format!("/api/songs?sort=key&offset={}&limit=100", (i * 89) % a.songs.max(1)))),
