@@ -118,6 +118,22 @@ describe('the page', () => {
     await page.screenshot({ path: join(artifacts, `page-${other}.png`) });
   });
 
+  it('opens the library panel with l, lists the demo with its BPM and key, and a click on its row plays it', async () => {
+    // The panel must not wait for the renderer: on SwiftShader a frame takes a tenth of a second or more.
+    await page.keyboard.press('l');
+    const row = page.locator('.lib-row[data-id="demo"]');
+    await row.waitFor({ timeout: 5000 });
+    const text = await row.textContent();
+    expect(text).toMatch(/raybeat demo/);
+    expect(text).toMatch(/\d+\.\d/); // the BPM column
+    expect(text).toMatch(/\d{1,2}[AB]/); // the Camelot code
+    await page.evaluate(() => (window as any).raybeat.selectSong('demo', false));
+    await row.click();
+    await page.waitForFunction(() => (window as any).raybeat.player.song === 'demo' && !(window as any).raybeat.player.audio.paused, null, { timeout: 5000 });
+    await page.locator('#lib-close').click();
+    expect(await page.locator('#library').isHidden()).toBe(true);
+  });
+
   it('draws the same image as the headless renderer for the same frame (MAE <= 3/255)', async () => {
     const c = await capture();
     const dir = mkdtempSync(join(tmpdir(), 'raybeat-cmp-'));
