@@ -3,7 +3,7 @@
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use raybeat_store::{Library, SongKind, StoreConfig};
+use raybeat_store::{Library, SongKind, Status, StoreConfig};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
@@ -71,14 +71,19 @@ fn scan(a: ScanArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Reads the database alone: opening the library would start its workers on pending songs.
 fn status(a: StatusArgs) -> anyhow::Result<()> {
-    let lib = open(a.data, Some(1))?;
-    lib.close();
-    let s = lib.status();
-    let (bytes, blocks) = lib.db().frame_bytes()?;
-    println!("{}: {} songs: {} ready, {} queued, {} failed", lib.db().path.display(), s.total, s.ready, s.queued, s.failed);
+    let path = a.data.join("library.sqlite");
+    if !path.is_file() {
+        return Err(raybeat_core::Error::bad_input(path.display().to_string(), "no library store here (run `raybeat serve` or `raybeat library scan` with this --data first)").into());
+    }
+    let db = raybeat_store::db::Db::open(&path)?;
+    let rows = db.all_songs()?;
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    let (bytes, blocks) = db.frame_bytes()?;
+    println!("{}: {} songs: {} ready, {} queued, {} failed", path.display(), rows.len(), count(Status::Ready), count(Status::Queued), count(Status::Failed));
     println!("frames: {blocks} blocks, {:.1} MB compressed", bytes as f64 / 1e6);
-    println!("integrity_check: {}", lib.db().integrity_check()?);
+    println!("integrity_check: {}", db.integrity_check()?);
     Ok(())
 }
 

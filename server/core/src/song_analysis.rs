@@ -4,7 +4,7 @@
 //! what [`crate::analyze_song`] makes from the whole decoded song (frames, beat, downbeat
 //! and onset lists, tempo, mood); tests/integration/pipeline/stream.rs checks that.
 
-use crate::audio::analyzer::{trim_beats_after_the_music, AnalyzerConfig};
+use crate::audio::analyzer::{is_downbeat, song_lists, AnalyzerConfig};
 use crate::frame::ParamFrame;
 use crate::mood::frames::FrameFeatures;
 use crate::mood::window_tempo::TempoReading;
@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 /// The song-level results of an analysis (the frames went to the caller's sink).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SongSummary {
-    /// Beat times up to the end of the music (see [`trim_beats_after_the_music`]).
+    /// Beat times up to the end of the music (see [`crate::audio::analyzer::trim_beats_after_the_music`]).
     pub beats: Vec<f64>,
     pub downbeats: Vec<f64>,
     pub onsets: Vec<f64>,
@@ -103,18 +103,7 @@ impl SongAnalyzer {
         tracker.push(&tail);
         self.mood_frames.extend(tracker.take_features());
         let frame_rate = tracker.frame_rate();
-        let mut beats = std::mem::take(&mut self.beats);
-        trim_beats_after_the_music(&mut beats, &self.onsets);
-        let downbeats: Vec<f64> = self.downbeat_beats.iter().filter_map(|&i| beats.get(i).copied()).collect();
-        let mut ibis: Vec<f64> = beats.windows(2).map(|w| w[1] - w[0]).collect();
-        let tempo_bpm = if ibis.is_empty() {
-            self.last_bpm.unwrap_or(120.0)
-        } else {
-            ibis.sort_by(|a, b| a.total_cmp(b));
-            (60.0 / ibis[ibis.len() / 2]) as f32
-        };
-        self.confidences.sort_by(|a, b| a.total_cmp(b));
-        let confidence = self.confidences.get(self.confidences.len() / 2).copied().unwrap_or(0.0);
+        let lists = song_lists(std::mem::take(&mut self.beats), &self.onsets, &self.downbeat_beats, std::mem::take(&mut self.confidences), self.last_bpm);
         // Mood needs 2 s of audio, as [`crate::mood::song::mood_with_tempo`] checks.
         let mood = if self.mono_len() >= (self.sample_rate as f32 * 2.0) as u64 {
             let model = &crate::mood::model::ModelFile::shipped().weights;
@@ -124,11 +113,11 @@ impl SongAnalyzer {
         };
         let duration_s = self.seconds();
         SongSummary {
-            beats,
-            downbeats,
+            beats: lists.beats,
+            downbeats: lists.downbeats,
             onsets: self.onsets,
-            tempo_bpm,
-            confidence,
+            tempo_bpm: lists.tempo_bpm,
+            confidence: lists.confidence,
             duration_s,
             sample_rate: self.sample_rate,
             channels: self.channels as u16,
@@ -148,7 +137,7 @@ impl SongAnalyzer {
         self.mood_frames.extend(self.live.mood_mut().take_features());
         for f in frames {
             self.onsets.extend_from_slice(&f.onset_times);
-            if f.beat.on_beat && f.beat.index >= 0 && (4.0 * f.beat.bar_phase + 1e-4).floor() == 0.0 {
+            if is_downbeat(&f) {
                 self.downbeat_beats.push(f.beat.index as usize);
             }
             if f.beat.confidence > 0.0 {

@@ -454,7 +454,11 @@ impl Library {
     pub fn add_demo(&self, id: &str, title: &str, audio: &'static DecodedAudio, wav_path: PathBuf) -> Result<()> {
         let wav = decode::encode_wav_i16(audio);
         let hash = blake3::hash(&wav).to_hex().to_string();
-        if std::fs::read(&wav_path).map(|b| b != wav).unwrap_or(true) {
+        // The file on disk is this WAV when the stored row has its hash and size (no need
+        // to read 15 MB back at every start).
+        let stored = self.index.read().unwrap().songs.get(id).map(|e| (e.row.hash.clone(), e.row.size));
+        let on_disk = std::fs::metadata(&wav_path).map(|m| m.len()).ok();
+        if stored != Some((Some(hash.clone()), wav.len() as u64)) || on_disk != Some(wav.len() as u64) {
             std::fs::write(&wav_path, &wav).map_err(|e| Error::io(&wav_path, e))?;
         }
         *self.demo.lock().unwrap() = Some(audio);

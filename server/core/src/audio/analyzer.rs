@@ -776,6 +776,41 @@ pub fn trim_beats_after_the_music(beats: &mut Vec<f64>, onsets: &[f64]) {
     beats.retain(|&b| b <= end);
 }
 
+/// Whether a frame holds a beat the tracker put at a bar start (its `beat.index` is then
+/// the downbeat's place in the beat list).
+pub fn is_downbeat(f: &ParamFrame) -> bool {
+    f.beat.on_beat && f.beat.index >= 0 && (4.0 * f.beat.bar_phase + 1e-4).floor() == 0.0
+}
+
+/// A song's beat list, downbeats, tempo and tempo confidence.
+pub struct SongLists {
+    pub beats: Vec<f64>,
+    pub downbeats: Vec<f64>,
+    pub tempo_bpm: f32,
+    pub confidence: f32,
+}
+
+/// The song-level lists from what the frames carried, for the in-memory analysis and the
+/// streaming one alike: every beat the clock placed, the onsets, the beat indices of the
+/// downbeat frames, the positive tempo confidences and the last frame's tempo. The beats
+/// end with the music ([`trim_beats_after_the_music`]); the tempo is 60 / the median
+/// inter-beat interval (the last estimate, or 120, under 2 beats); the confidence is the
+/// median.
+pub fn song_lists(mut beats: Vec<f64>, onsets: &[f64], downbeat_beats: &[usize], mut confidences: Vec<f32>, last_bpm: Option<f32>) -> SongLists {
+    trim_beats_after_the_music(&mut beats, onsets);
+    let downbeats: Vec<f64> = downbeat_beats.iter().filter_map(|&i| beats.get(i).copied()).collect();
+    let mut ibis: Vec<f64> = beats.windows(2).map(|w| w[1] - w[0]).collect();
+    let tempo_bpm = if ibis.is_empty() {
+        last_bpm.unwrap_or(120.0)
+    } else {
+        ibis.sort_by(|a, b| a.total_cmp(b));
+        (60.0 / ibis[ibis.len() / 2]) as f32
+    };
+    confidences.sort_by(|a, b| a.total_cmp(b));
+    let confidence = confidences.get(confidences.len() / 2).copied().unwrap_or(0.0);
+    SongLists { beats, downbeats, tempo_bpm, confidence }
+}
+
 /// The result of analysing a whole file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SongAnalysis {
@@ -815,22 +850,10 @@ pub fn run_analyzer(audio: &DecodedAudio, cfg: &AnalyzerConfig, progress: &mut d
     frames.extend(an.finish());
     beats.extend(an.take_beats());
     let onsets: Vec<f64> = frames.iter().flat_map(|f| f.onset_times.iter().copied()).collect();
-    trim_beats_after_the_music(&mut beats, &onsets);
-    let downbeats: Vec<f64> = frames
-        .iter()
-        .filter(|f| f.beat.on_beat && f.beat.index >= 0 && (4.0 * f.beat.bar_phase + 1e-4).floor() == 0.0)
-        .filter_map(|f| beats.get(f.beat.index as usize).copied())
-        .collect();
-    let mut ibis: Vec<f64> = beats.windows(2).map(|w| w[1] - w[0]).collect();
-    let tempo_bpm = if ibis.is_empty() {
-        frames.last().map(|f| f.beat.bpm).unwrap_or(120.0)
-    } else {
-        ibis.sort_by(|a, b| a.total_cmp(b));
-        (60.0 / ibis[ibis.len() / 2]) as f32
-    };
-    let mut confs: Vec<f32> = frames.iter().map(|f| f.beat.confidence).filter(|c| *c > 0.0).collect();
-    confs.sort_by(|a, b| a.total_cmp(b));
-    let confidence = confs.get(confs.len() / 2).copied().unwrap_or(0.0);
+    let downbeat_beats: Vec<usize> = frames.iter().filter(|f| is_downbeat(f)).map(|f| f.beat.index as usize).collect();
+    let confidences: Vec<f32> = frames.iter().map(|f| f.beat.confidence).filter(|c| *c > 0.0).collect();
+    let lists = song_lists(beats, &onsets, &downbeat_beats, confidences, frames.last().map(|f| f.beat.bpm));
+    let (beats, downbeats, tempo_bpm, confidence) = (lists.beats, lists.downbeats, lists.tempo_bpm, lists.confidence);
     progress(1.0);
     Ok(SongAnalysis {
         frames,

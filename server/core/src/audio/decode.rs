@@ -299,12 +299,12 @@ fn decode_source(
 ) -> Result<(Decoded, Option<u64>)> {
     let mut out: Vec<f32> = Vec::new();
     let stated = std::cell::Cell::new(None);
-    let end = decode_stream(source, ext, what, limits, max_packets, &mut |h| stated.set(h.stated_frames.map(|n| (n, h.channels))), &mut |c| {
+    let end = decode_stream(source, ext, what, limits, max_packets, &mut |h| stated.set(h.stated_frames), &mut |c| {
         // The header's length was checked against the limits; when it fits it is reserved
         // at once (growing by doubling would briefly hold 1.5x the audio). A header that
         // understates is caught by the same check on the decoded count.
-        if let (0, Some((n, ch)), None) = (out.capacity(), stated.get(), max_packets) {
-            out.reserve_exact((n as usize).saturating_mul(ch.max(c.channels) as usize));
+        if let (0, Some(n), None) = (out.capacity(), stated.get(), max_packets) {
+            out.reserve_exact((n as usize).saturating_mul(c.channels as usize));
         }
         out.extend_from_slice(c.samples);
         Ok(())

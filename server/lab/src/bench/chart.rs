@@ -44,8 +44,21 @@ pub fn data_path(path: &Path) -> PathBuf {
 }
 
 /// The command line that produced this run, for a chart's `source`.
+/// The program is named by its file name and absolute paths by theirs, so that committed
+/// data files name no folder of the machine that made them.
 pub fn this_command() -> String {
-    std::env::args().collect::<Vec<_>>().join(" ")
+    std::env::args()
+        .enumerate()
+        .map(|(i, a)| {
+            let p = Path::new(&a);
+            if i == 0 || p.is_absolute() {
+                p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or(a)
+            } else {
+                a
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 impl Chart {

@@ -304,7 +304,9 @@ pub fn run(a: BenchLibraryArgs) -> anyhow::Result<()> {
     let audio_per_s = (a.songs as f64 * song_s + demo_s) / (all_ready_s - answer_first).max(1e-3);
     let songs_per_s = audio_per_s / song_s;
     let ideal = workers as f64 / single;
-    println!("raybeat bench library: {} songs ({} each, hard links), {workers} workers, {} cores", a.songs, source.display(), std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    // Its file name only: the data files are committed.
+    let source_name = source.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    println!("raybeat bench library: {} songs ({source_name} each, hard links), {workers} workers, {} cores", a.songs, std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     println!("| measure | value |");
     println!("|---|---|");
     println!("| single-song analysis (1 worker, median of {} in a row) | {single:.3} s |", BASELINE_SONGS - 1);
@@ -328,7 +330,7 @@ pub fn run(a: BenchLibraryArgs) -> anyhow::Result<()> {
 
     if let Some(out) = &a.out {
         let result = serde_json::json!({
-            "songs": a.songs, "workers": workers, "source": source.display().to_string(), "single_song_s": single,
+            "songs": a.songs, "workers": workers, "source": source_name, "single_song_s": single,
             "first_answer_s": answer_first, "all_ready_s": all_ready_s, "songs_per_s": songs_per_s, "throughput_ratio": songs_per_s / ideal,
             "peak_rss_mb": peak, "steady_rss_mb": steady, "played_first_frame_s": played, "played_queued_ahead": queued_ahead,
             "restart_answer_s": restart_answer, "restart_ready_s": restart_ready.0, "restart_analysed": restart_ready.1, "restart_rss_mb": restart_rss,
