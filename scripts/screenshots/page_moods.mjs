@@ -19,7 +19,9 @@ try {
   browser = await launchChromium();
   const page = await browser.newPage({ viewport: { width: 960, height: 540 } });
   page.on('console', (m) => m.type() === 'error' && console.error('page:', m.text()));
-  await page.goto(base);
+  // The look of the page's old fixed setting: the quality controller would pick the
+  // coarsest level on SwiftShader.
+  await page.goto(`${base}?quality=medium`);
   await page.waitForFunction(() => window.raybeat?.renderer, null, { timeout: 60000 });
   await page.evaluate(() => {
     window.raybeat.player.audio.muted = true;
