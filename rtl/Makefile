@@ -25,6 +25,10 @@ OPT ?= -O3
 # the unsplit -O3 model (docs/fpga.md, "Verilator speed").
 COPT ?= -O2
 SPLIT ?= 2000
+# The harness's C++ compiler and extra flags for every one of its compiles (docs/fpga.md,
+# "Build flags": each measured side by side with sim/cpu_frames.py).
+SIM_CXX ?= g++
+SIM_CFLAGS ?=
 # PGO=1: also profile-guided C++ (gcc): build instrumented, render a 160x120 frame of the
 # source camera, rebuild with the profile (three compiles; about 6% fewer CPU seconds).
 PGO ?= 0
@@ -91,7 +95,7 @@ sim:
 	@test "$(call scene_id,$(SCENE))" != bad || { echo "unknown SCENE=$(SCENE) (one of: $(SCENES))"; exit 2; }
 	@mkdir -p $(SIM_DIR)
 	@$(VERILATOR) --cc --exe --build $(OPT) --output-split-cfuncs $(SPLIT) --x-assign fast --x-initial fast --noassert -Wno-fatal -j 2 \
-	  -CFLAGS "-DFP_FRAC_INFO=$(FRAC)" -MAKEFLAGS "OPT_FAST=$(COPT) OPT_SLOW=-O1 OPT_GLOBAL=-O2" lint.vlt +define+FP_FRAC=$(FRAC) $(INC) $(SRC) $(abspath sim/harness.cpp) \
+	  -CFLAGS "-DFP_FRAC_INFO=$(FRAC) $(SIM_CFLAGS)" -MAKEFLAGS "OPT_FAST=$(COPT) OPT_SLOW=-O1 OPT_GLOBAL=-O2 CXX=$(SIM_CXX) LINK=$(SIM_CXX)" lint.vlt +define+FP_FRAC=$(FRAC) $(INC) $(SRC) $(abspath sim/harness.cpp) \
 	  --top-module raybeat_top -GSCENE=$(call scene_id,$(SCENE)) -GCORES=$(CORES) -Mdir $(SIM_DIR) -o harness >$(SIM_DIR)/build.log 2>&1 \
 	  || { tail -20 $(SIM_DIR)/build.log; exit 1; }
 	@if [ "$(PGO)" = 1 ]; then \

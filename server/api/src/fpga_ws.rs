@@ -1,27 +1,33 @@
-//! `/api/fpga/ws?scene=S`: frames of the Verilator GPU model, driven by the live
-//! ParamFrames. Each finished frame goes out as one binary message and one JSON message:
+//! `/api/fpga/ws?scene=S&size=WxH`: frames of the Verilator GPU model, from the view of
+//! that scene and size (`raybeat_fpga::view`: K boards frame-interleaved, shared by every
+//! client of the same view, each frame rendered for the song time it will be shown at).
+//! Each frame goes out as one binary message and one JSON message:
 //!
 //! * binary: `b"RBF1"`, width (u16 LE), height (u16 LE), frame index (u64 LE), then
 //!   width x height x 3 bytes of RGB, rows top to bottom;
 //! * text: `{"type":"stats","scene","index","time","width","height","cycles","reentries",
-//!   "mean_iterations","render_ms"}`.
+//!   "mean_iterations","render_ms","sim_ms","board","boards","seq","ahead_ms","latency_ms",
+//!   "dropped"}`: `time` is the song time the frame shows, `board` the process that made it.
 //!
-//! On an error the client gets `{"type":"error","code":..,"message":..}` and the loop goes
-//! on with the next frame (a crashed model is restarted by the service). A client that
-//! vanished ends the loop quietly.
+//! On an error the client gets `{"type":"error","code":..,"message":..}` and the frames go
+//! on (a crashed model is restarted by the service). `busy` (every model process of the
+//! cap is in use) carries `retry_after_s` and closes the socket. A client that vanished
+//! ends the loop quietly.
 
-use raybeat_fpga::{FpgaService, Registers};
-use raybeat_core::{Error, ParamFrame};
+use raybeat_fpga::sdf::FpgaScene;
+use raybeat_fpga::{Clock, FpgaService, ViewEvent, ViewKey};
+use raybeat_core::Error;
 use axum::extract::ws::{Message, WebSocket};
 use futures_util::{SinkExt, StreamExt};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 use tokio::sync::watch;
 
 /// Magic of the binary frame message.
 pub const FRAME_MAGIC: &[u8; 4] = b"RBF1";
 /// Bytes before the RGB payload.
 pub const HEADER_LEN: usize = 16;
+/// The view's size when the client names none.
+pub const DEFAULT_SIZE: &str = "320x240";
 
 /// The binary message of one frame.
 pub fn frame_message(width: u32, height: u32, index: u64, rgb: &[u8]) -> Vec<u8> {
@@ -80,7 +86,7 @@ impl OwnedSink {
 }
 
 /// Serve one client until it leaves.
-pub async fn serve_socket(socket: WebSocket, scene: String, mut frames: watch::Receiver<Arc<ParamFrame>>, service: Arc<FpgaService>) {
+pub async fn serve_socket(socket: WebSocket, scene: String, size: (u32, u32), clock: watch::Receiver<Clock>, service: Arc<FpgaService>) {
     let (tx, mut rx) = socket.split();
     // Shared with the pinger: a first frame can wait minutes for its model to build, and
     // a socket on which nothing moves for the idle timeout is closed (net.rs).
@@ -107,50 +113,42 @@ pub async fn serve_socket(socket: WebSocket, scene: String, mut frames: watch::R
             }
         }
     });
-    if let Err(e) = raybeat_fpga::sdf::FpgaScene::parse(&scene) {
-        let _ = tx.send(Message::Text(error_json(&e).into())).await;
-        let _ = tx.close().await;
-        gone.abort();
-        return;
-    }
-    let mut first = true;
-    loop {
-        if !first {
-            tokio::select! {
-                changed = frames.changed() => if changed.is_err() { break },
-                _ = &mut gone => break,
-            }
+    let view = FpgaScene::parse(&scene).and_then(|s| service.watch(ViewKey { scene: s, width: size.0, height: size.1 }, clock));
+    let mut view = match view {
+        Ok(v) => v,
+        Err(e) => {
+            let _ = tx.send(Message::Text(error_json(&e).into())).await;
+            let _ = tx.close().await;
+            gone.abort();
+            return;
         }
-        first = false;
-        let frame = frames.borrow_and_update().clone();
-        let regs = Registers::from_frame(&frame, &scene);
-        let t0 = Instant::now();
-        let result = tokio::select! {
-            r = service.render(&scene, &regs) => r,
+    };
+    loop {
+        let event = tokio::select! {
+            e = view.next() => e,
             _ = &mut gone => break,
         };
-        match result {
-            Ok(f) => {
-                let stats = serde_json::json!({
-                    "type": "stats", "scene": scene, "index": frame.index, "time": frame.time,
-                    "width": f.width, "height": f.height, "cycles": f.cycles, "reentries": f.reentries,
-                    "mean_iterations": f.mean_iterations, "render_ms": t0.elapsed().as_secs_f64() * 1e3,
-                });
-                if tx.send(Message::Binary(frame_message(f.width, f.height, frame.index, &f.rgb).into())).await.is_err() {
+        match event {
+            ViewEvent::Frame(f) => {
+                let mut stats = serde_json::to_value(&*f).unwrap_or_default();
+                stats["type"] = "stats".into();
+                stats["scene"] = scene.clone().into();
+                stats["render_ms"] = f.latency_ms.into();
+                if tx.send(Message::Binary(frame_message(f.frame.width, f.frame.height, f.index, &f.frame.rgb).into())).await.is_err() {
                     break;
                 }
                 if tx.send(Message::Text(stats.to_string().into())).await.is_err() {
                     break;
                 }
             }
-            Err(e) => {
+            ViewEvent::Error(e) => {
                 if tx.send(Message::Text(error_json(&e).into())).await.is_err() {
                     break;
                 }
-                // a missing simulator will not appear by itself: do not spin on it
-                tokio::select! {
-                    _ = tokio::time::sleep(Duration::from_millis(500)) => {},
-                    _ = &mut gone => break,
+                // over the cap: the client is told when to come back, and this view lets go
+                if matches!(*e, Error::Busy(_)) {
+                    let _ = tx.close().await;
+                    break;
                 }
             }
         }

@@ -6,6 +6,7 @@
 //! frame socket (`fpga_ws.rs`) and the built page (`web/dist`).
 
 mod error;
+pub mod fpga_clock;
 pub mod fpga_ws;
 mod json;
 mod library;
@@ -54,6 +55,10 @@ pub struct ServerConfig {
     pub lead_s: f64,
     /// `None` keeps parameters in memory only (tests).
     pub params_file: Option<PathBuf>,
+    /// Boards (model processes) one FPGA view keeps busy, frame-interleaved.
+    pub fpga_boards: usize,
+    /// Most FPGA model processes at once over all views; a client beyond it hears `busy`.
+    pub fpga_max_processes: usize,
 }
 
 impl ServerConfig {
@@ -70,6 +75,8 @@ impl ServerConfig {
             access: security::Access::for_addr(addr, None),
             net: net::NetLimits::default(),
             lead_s: 0.05,
+            fpga_boards: raybeat_fpga::service::default_max_processes(),
+            fpga_max_processes: raybeat_fpga::service::default_max_processes(),
         }
     }
 }
@@ -80,8 +87,9 @@ pub struct AppState {
     pub library: Arc<Library>,
     pub params: Arc<RwLock<ParamsStore>>,
     pub params_tx: broadcast::Sender<ParamsView>,
-    /// The newest frame any session produced (drives the FPGA view).
-    pub latest_frame: Arc<watch::Sender<Arc<ParamFrame>>>,
+    /// The newest clock any session published: its frame, and for a song the frames ahead
+    /// of it (drives the FPGA views, which render ahead by their latency).
+    pub latest_frame: Arc<watch::Sender<raybeat_fpga::Clock>>,
     /// The Verilator GPU models (built per scene on first use, restarted when they crash).
     pub fpga: Arc<raybeat_fpga::FpgaService>,
 }
@@ -109,8 +117,10 @@ impl AppState {
         // the background (a stat per unchanged file), then the music folder is watched.
         start_scans(&library, config.music_dir.clone(), uploads);
         let (params_tx, _) = broadcast::channel(64);
-        let (latest, _) = watch::channel(Arc::new(ParamFrame::silent(0.0)));
-        let fpga = Arc::new(raybeat_fpga::FpgaService::new(config.data_dir.join("fpga-models")));
+        let (latest, _) = watch::channel(Arc::new(ParamFrame::silent(0.0)) as raybeat_fpga::Clock);
+        let fpga = Arc::new(
+            raybeat_fpga::FpgaService::new(config.data_dir.join("fpga-models")).with_max_processes(config.fpga_max_processes).with_boards(config.fpga_boards),
+        );
         spawn_fpga_reaper(Arc::downgrade(&fpga));
         Ok(AppState { config: Arc::new(config), library, params: Arc::new(RwLock::new(params)), params_tx, latest_frame: Arc::new(latest), fpga })
     }
@@ -219,6 +229,8 @@ async fn no_page() -> impl IntoResponse {
 pub struct FpgaQuery {
     /// FPGA scene: a name, alias or webgpu_scene of `GET /api/fpga/scenes` (e.g. box, crosses, lattice).
     pub scene: Option<String>,
+    /// The view's size, one of 160x120, 320x240 (the default) and 640x480.
+    pub size: Option<String>,
 }
 
 /// The FPGA scene table, as `rtl/scenes/scenes.json` declares it (names, ids, levels, the
@@ -239,13 +251,17 @@ pub async fn fpga_socket(
     let Some(scene) = q.scene else {
         return error::ApiError::bad_request("the query parameter 'scene' is missing (GET /api/fpga/scenes lists them)").into_response();
     };
+    let size = match raybeat_fpga::registers::parse_view_size(q.size.as_deref().unwrap_or(fpga_ws::DEFAULT_SIZE)) {
+        Ok(s) => s,
+        Err(e) => return error::ApiError::bad_request(&e.to_string()).into_response(),
+    };
     let ws = match ws {
         Ok(ws) => ws,
         Err(e) => return e.into_response(),
     };
     let frames = st.latest_frame.subscribe();
     let service = st.fpga.clone();
-    ws.on_upgrade(move |socket| fpga_ws::serve_socket(socket, scene, frames, service))
+    ws.on_upgrade(move |socket| fpga_ws::serve_socket(socket, scene, size, frames, service))
 }
 
 #[utoipa::path(get, path = "/api/health", responses((status = 200, description = "server is up")))]

@@ -171,16 +171,8 @@ impl Session {
                 if cursor.is_none() {
                     *cursor = library.frames(&id);
                 }
-                let frame = match cursor.as_mut().and_then(|c| c.frame_at(t, fps)) {
-                    Some(f) => f,
-                    // Not analysed this far yet (or not at all): silence at the right index.
-                    None => {
-                        let mut f = ParamFrame::silent(t);
-                        f.index = (t.max(0.0) * fps as f64) as u64;
-                        f.time = f.index as f64 / fps as f64;
-                        f
-                    }
-                };
+                // Not analysed this far yet (or not at all): silence at the right index.
+                let frame = super::fpga_clock::frame_or_silence(cursor.as_mut(), t, fps);
                 (id, frame, playing)
             }
         };
@@ -191,8 +183,37 @@ impl Session {
         };
         let floats: &[f32] = bytemuck::cast_slice(globals.as_bytes());
         let text = to_text(&ServerMsg::Frame { song: &song, playing, sent_at_ms: now_ms(), globals: floats, frame: &frame });
-        self.st.latest_frame.send_replace(Arc::new(frame));
+        self.publish_clock(&frame);
         self.frames.send_replace(Some(text));
+    }
+
+    /// The FPGA views' clock: for a song, the frames ahead of this one; else this frame.
+    /// Built only while some FPGA view listens.
+    fn publish_clock(&self, frame: &ParamFrame) {
+        if self.st.latest_frame.receiver_count() == 0 {
+            return;
+        }
+        let song = match &self.mode {
+            Mode::Song { anchor_t, anchor_at, playing, cursor: Some(c), .. } => Some((*anchor_t, *anchor_at, *playing, c.frames().clone())),
+            _ => None,
+        };
+        let clock: raybeat_fpga::Clock = match song {
+            Some((anchor_t, anchor_at, playing, frames)) => {
+                let now = Instant::now();
+                let t = if playing { anchor_t + now.duration_since(anchor_at).as_secs_f64() } else { anchor_t } + self.st.config.lead_s;
+                Arc::new(super::fpga_clock::SongClock {
+                    cursor: std::sync::Mutex::new(FrameCursor::new(frames)),
+                    t,
+                    at: now,
+                    playing,
+                    fps: self.st.library.cfg.analyzer.fps,
+                    rig: self.rig.clone(),
+                    overrides: self.overrides.clone(),
+                })
+            }
+            None => Arc::new(frame.clone()),
+        };
+        self.st.latest_frame.send_replace(clock);
     }
 
     fn handle_text(&mut self, text: &str) {

@@ -58,6 +58,14 @@ pub struct ServeArgs {
     /// Seconds of silence (nothing read or written) after which a connection is closed.
     #[arg(long, default_value_t = 60)]
     pub idle_timeout_s: u64,
+    /// Boards (Verilator model processes) one FPGA view keeps busy with successive frames
+    /// (default: one per core beyond the first).
+    #[arg(long)]
+    pub fpga_boards: Option<usize>,
+    /// Most FPGA model processes at once over all views (default: the larger of the boards
+    /// and one per core beyond the first); a client beyond it hears `busy`.
+    #[arg(long)]
+    pub fpga_max_processes: Option<usize>,
 }
 
 pub fn run(args: ServeArgs) -> anyhow::Result<()> {
@@ -91,6 +99,15 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
         }
         config.analysis_workers = n;
     }
+    for (flag, v) in [("--fpga-boards", args.fpga_boards), ("--fpga-max-processes", args.fpga_max_processes)] {
+        if v == Some(0) {
+            return Err(raybeat_core::Error::bad_input(flag, "must be at least 1").into());
+        }
+    }
+    if let Some(k) = args.fpga_boards {
+        config.fpga_boards = k;
+    }
+    config.fpga_max_processes = args.fpga_max_processes.unwrap_or(config.fpga_max_processes.max(config.fpga_boards));
     config.access = raybeat_api::security::Access::for_addr(args.addr, args.token);
     config.access.public_view = args.public_view;
     config.access.allowed_hosts = args.allow_hosts;

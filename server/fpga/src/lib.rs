@@ -7,7 +7,8 @@
 //! * [`latency`]   the RTL's pipeline latencies (checked against the harness)
 //! * [`registers`] the register file, filled from a `ParamFrame`
 //! * [`model`]     build and drive the Verilator harness
-//! * [`service`]   `FpgaService`: one model per scene for the server
+//! * [`service`]   `FpgaService`: the boards (model processes) of each scene, capped
+//! * [`view`]      frame-interleaved views: K boards per scene and size, shared by clients
 
 pub mod arith;
 pub mod float;
@@ -17,8 +18,10 @@ pub mod model;
 pub mod registers;
 pub mod sdf;
 pub mod service;
+pub mod view;
 
 pub use registers::Registers;
 pub use service::{FpgaFrame, FpgaService};
+pub use view::{BoardFrame, Clock, FrameAhead, Subscription, ViewEvent, ViewKey};
 
 // The f32 WGSL reference render and the RTL test vectors are the lab crate's (raybeat_lab::fpga).

@@ -219,6 +219,17 @@ impl Harness {
         Ok(Harness { child, stdin, stdout })
     }
 
+    /// As [`Harness::spawn`], the process at niceness `nice`: the server's boards give way
+    /// to its own streams (the page's 60 fps frames) on a machine with few cores. Failing to
+    /// renice only costs the priority, so it is ignored.
+    pub fn spawn_niced(exe: &Path, nice: i32) -> Result<Harness> {
+        let h = Harness::spawn(exe)?;
+        if let Some(pid) = rustix::process::Pid::from_raw(h.child.id() as i32) {
+            let _ = rustix::process::setpriority_process(Some(pid), nice);
+        }
+        Ok(h)
+    }
+
     fn crashed(&mut self, what: &str) -> Error {
         let status = self.child.try_wait().ok().flatten();
         Error::Unavailable(format!("the Verilator model stopped ({what}{})", status.map(|s| format!(", {s}")).unwrap_or_default()))

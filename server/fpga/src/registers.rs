@@ -11,6 +11,20 @@ use serde::{Deserialize, Serialize};
 pub const MAX_W: u32 = 640;
 pub const MAX_H: u32 = 480;
 
+/// The sizes the FPGA view offers: 4:3, each with four times the pixels (and about four
+/// times the cycles) of the one before. The page picks the largest that keeps its rate.
+pub const VIEW_SIZES: [(u32, u32); 3] = [(160, 120), (320, 240), (640, 480)];
+
+/// `"WxH"`, one of [`VIEW_SIZES`]; anything else is BadInput naming the sizes offered.
+pub fn parse_view_size(s: &str) -> Result<(u32, u32)> {
+    let offered = || VIEW_SIZES.iter().map(|(w, h)| format!("{w}x{h}")).collect::<Vec<_>>().join(", ");
+    let parsed = s.split_once('x').and_then(|(w, h)| Some((w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?)));
+    match parsed {
+        Some(size) if VIEW_SIZES.contains(&size) => Ok(size),
+        _ => Err(Error::bad_input("size", format!("'{s}' is not a view size; one of {}", offered()))),
+    }
+}
+
 /// Register values in host units; [`Registers::bits`] turns them into what the RTL reads.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Registers {
@@ -184,6 +198,17 @@ impl Registers {
             shade: 0,
             params,
         }
+    }
+
+    /// The same view at `width` x `height`: the image plane distance scales with the height,
+    /// so the field of view stays (the view's size is a register: the page picks it).
+    pub fn with_size(mut self, width: u32, height: u32) -> Registers {
+        if self.height > 0 {
+            self.zplane *= height as f32 / self.height as f32;
+        }
+        self.width = width;
+        self.height = height;
+        self
     }
 
     /// Check the values a user may have set (frame size, finite floats, ranges).

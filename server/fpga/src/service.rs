@@ -1,6 +1,7 @@
-//! `FpgaService`: the server's handle on the Verilator models, one per scene, built on first
-//! use (cached on disk, one build at a time, cancelled when nobody waits), restarted when
-//! they crash, stopped when idle, capped in number.
+//! `FpgaService`: the server's handle on the Verilator models: up to K boards (processes)
+//! per scene, built on first use (cached on disk, one build at a time, cancelled when nobody
+//! waits), restarted when they crash, stopped when idle, capped in number over all scenes.
+//! The frame-interleaved views that keep the boards busy are in `view.rs`.
 
 use super::float::FP27;
 use super::model::{build_unless, check_verilator, Harness, ModelSpec, SimFrame};
@@ -24,16 +25,19 @@ pub struct FpgaFrame {
     pub cycles: u64,
     pub reentries: u64,
     pub mean_iterations: f32,
+    /// Wall time of the simulation alone (registers in, pixels out), without the build or
+    /// the wait for a board.
+    pub sim_ms: f64,
 }
 
 impl From<SimFrame> for FpgaFrame {
     fn from(f: SimFrame) -> FpgaFrame {
         let mean_iterations = f.mean_iterations();
-        FpgaFrame { width: f.width, height: f.height, rgb: f.rgb, cycles: f.cycles, reentries: f.reentries, mean_iterations }
+        FpgaFrame { width: f.width, height: f.height, rgb: f.rgb, cycles: f.cycles, reentries: f.reentries, mean_iterations, sim_ms: 0.0 }
     }
 }
 
-/// One scene's model process and when it last rendered.
+/// One board: a model process of one scene and when it last rendered.
 #[derive(Default)]
 struct Model {
     harness: Option<Harness>,
@@ -42,7 +46,7 @@ struct Model {
 
 type Slot = Arc<Mutex<Model>>;
 
-/// Counts the callers waiting on a scene; each caller's guard says whether it still waits.
+/// Counts the callers waiting on a scene's boards; each caller's guard says whether it still waits.
 struct Waiting {
     count: Arc<AtomicUsize>,
     alive: Arc<AtomicBool>,
@@ -55,26 +59,34 @@ impl Drop for Waiting {
     }
 }
 
-/// The server's Verilator models: one process per scene in use, built on first use (one
-/// build at a time; a build nobody waits for any more is killed), restarted when it
+/// The server's Verilator models: boards (processes) per scene in use, built on first use
+/// (one build at a time; a build nobody waits for any more is killed), restarted when one
 /// crashes, stopped after [`FpgaService::reap_idle`] finds it unused, and at most
-/// `max_processes` at once (a client beyond that gets [`Error::Busy`]).
+/// `max_processes` at once over all scenes (a client beyond that gets [`Error::Busy`]).
 pub struct FpgaService {
     cache_dir: PathBuf,
     cores: u32,
     quick_build: bool,
     max_processes: usize,
-    models: Mutex<HashMap<FpgaScene, Slot>>,
+    /// Boards a view of one scene uses (frame-interleaved, `view.rs`).
+    pub(crate) boards: usize,
+    models: Mutex<HashMap<(FpgaScene, usize), Slot>>,
     waiters: Mutex<HashMap<FpgaScene, Arc<AtomicUsize>>>,
     /// Held while a model builds: compilers take a core and hundreds of MB each.
     build_lock: Mutex<()>,
     running: AtomicUsize,
+    pub(crate) views: Mutex<HashMap<super::view::ViewKey, std::sync::Weak<super::view::ViewShared>>>,
 }
 
 /// At the process cap, a model unused for this long is stopped to make room for another scene.
 pub const SWITCH_IDLE: Duration = Duration::from_secs(3);
+/// Niceness of the boards' processes (the library's analysis workers run at the same).
+pub const BOARD_NICE: i32 = 10;
+/// At the cap, a board of a scene that no view watches makes room once unused this long.
+pub const UNWATCHED_IDLE: Duration = Duration::from_millis(500);
 
-/// Model processes a server runs at once by default: one per core beyond the first.
+/// Model processes a server runs at once by default, and the boards of one view: one per
+/// core beyond the first (the server and its streams keep a core).
 pub fn default_max_processes() -> usize {
     std::thread::available_parallelism().map(|n| n.get().saturating_sub(1)).unwrap_or(1).max(1)
 }
@@ -94,10 +106,12 @@ impl FpgaService {
             cores,
             quick_build,
             max_processes: default_max_processes(),
+            boards: default_max_processes(),
             models: Mutex::new(HashMap::new()),
             waiters: Mutex::new(HashMap::new()),
             build_lock: Mutex::new(()),
             running: AtomicUsize::new(0),
+            views: Mutex::new(HashMap::new()),
         }
     }
 
@@ -105,6 +119,22 @@ impl FpgaService {
     pub fn with_max_processes(mut self, n: usize) -> FpgaService {
         self.max_processes = n.max(1);
         self
+    }
+
+    /// Sets the boards of one view (at least 1; the process cap still holds over all views).
+    pub fn with_boards(mut self, k: usize) -> FpgaService {
+        self.boards = k.max(1);
+        self
+    }
+
+    /// The process cap.
+    pub fn max_processes(&self) -> usize {
+        self.max_processes
+    }
+
+    /// Boards per view.
+    pub fn boards(&self) -> usize {
+        self.boards
     }
 
     /// Model processes running now.
@@ -122,9 +152,14 @@ impl FpgaService {
     /// Dropping the future gives up the frame; the last caller of a scene to give up also
     /// cancels its build.
     pub async fn render(self: &Arc<Self>, scene: &str, regs: &Registers) -> Result<FpgaFrame> {
-        let scene = FpgaScene::parse(scene)?;
+        self.render_on(FpgaScene::parse(scene)?, 0, regs).await
+    }
+
+    /// As [`FpgaService::render`], on board `board` of the scene (each board is its own
+    /// process; a view keeps several busy with successive frames).
+    pub async fn render_on(self: &Arc<Self>, scene: FpgaScene, board: usize, regs: &Registers) -> Result<FpgaFrame> {
         regs.validate()?;
-        let slot = self.models.lock().map_err(|_| Self::lock_err())?.entry(scene).or_default().clone();
+        let slot = self.models.lock().map_err(|_| Self::lock_err())?.entry((scene, board)).or_default().clone();
         let count = self.waiters.lock().map_err(|_| Self::lock_err())?.entry(scene).or_default().clone();
         count.fetch_add(1, Ordering::Relaxed);
         let waiting = Waiting { count: count.clone(), alive: Arc::new(AtomicBool::new(true)) };
@@ -140,10 +175,12 @@ impl FpgaService {
             let cap = me.max_processes;
             if model.harness.is_none() {
                 // Reserve a process slot before building (a build for a client that cannot
-                // run it is waste). At the cap, a model nobody has rendered with for a few
-                // seconds (a scene the page switched away from) makes room.
+                // run it is waste). At the cap, a board of a scene no view watches any more
+                // (the page switched away), or one nobody has rendered with for a few seconds,
+                // makes room.
                 let reserve = || me.running.fetch_update(Ordering::AcqRel, Ordering::Acquire, |n| (n < cap).then_some(n + 1)).is_ok();
-                if !reserve() && (me.reap_idle(SWITCH_IDLE) == 0 || !reserve()) {
+                let make_room = || me.reap(|s, idle| idle >= SWITCH_IDLE || (idle >= UNWATCHED_IDLE && !me.watched(s))) > 0;
+                if !reserve() && (!make_room() || !reserve()) {
                     return Err(Error::Busy(format!("all {cap} FPGA model processes are in use (other scenes are being watched); try again in a few seconds")));
                 }
                 let started = (|| {
@@ -152,7 +189,7 @@ impl FpgaService {
                         check_verilator()?;
                         build_unless(spec, &me.cache_dir, &|| count.load(Ordering::Relaxed) == 0)?
                     };
-                    Harness::spawn(&exe)
+                    Harness::spawn_niced(&exe, BOARD_NICE)
                 })();
                 match started {
                     Ok(h) => model.harness = Some(h),
@@ -164,8 +201,9 @@ impl FpgaService {
             }
             model.last_used = Some(Instant::now());
             let h = model.harness.as_mut().expect("just filled");
+            let t0 = Instant::now();
             match h.render(&bits, None) {
-                Ok(f) => Ok(f.into()),
+                Ok(f) => Ok(FpgaFrame { sim_ms: t0.elapsed().as_secs_f64() * 1e3, ..f.into() }),
                 Err(e @ Error::Unavailable(_)) => {
                     // the process died: drop it so the next frame starts a fresh one
                     model.harness = None;
@@ -184,15 +222,20 @@ impl FpgaService {
     /// Stops every model unused for `max_idle` (a scene nobody watches costs no memory);
     /// returns how many it stopped. The server calls this every few seconds.
     pub fn reap_idle(&self, max_idle: Duration) -> usize {
-        let slots: Vec<Slot> = match self.models.lock() {
-            Ok(m) => m.values().cloned().collect(),
+        self.reap(|_, idle| idle >= max_idle)
+    }
+
+    /// Stops the running boards for which `stop(scene, time since it last rendered)` holds.
+    fn reap(&self, stop: impl Fn(FpgaScene, Duration) -> bool) -> usize {
+        let slots: Vec<(FpgaScene, Slot)> = match self.models.lock() {
+            Ok(m) => m.iter().map(|((s, _), v)| (*s, v.clone())).collect(),
             Err(_) => return 0,
         };
         let mut stopped = 0;
-        for slot in slots {
+        for (scene, slot) in slots {
             // a slot busy rendering is in use: skip it rather than wait
             let Ok(mut m) = slot.try_lock() else { continue };
-            if m.harness.is_some() && m.last_used.is_none_or(|t| t.elapsed() >= max_idle) {
+            if m.harness.is_some() && stop(scene, m.last_used.map_or(Duration::MAX, |t| t.elapsed())) {
                 m.harness = None; // Drop kills the process
                 self.running.fetch_sub(1, Ordering::AcqRel);
                 stopped += 1;
@@ -201,16 +244,17 @@ impl FpgaService {
         stopped
     }
 
-    /// Kill the running model of `scene`, if any (tests use this to check the restart).
+    /// Kill the running boards of `scene`, if any (tests use this to check the restart).
     pub fn kill_model(&self, scene: &str) -> Result<bool> {
         let scene = FpgaScene::parse(scene)?;
-        let slot = self.models.lock().map_err(|_| Self::lock_err())?.get(&scene).cloned();
-        if let Some(slot) = slot {
+        let slots: Vec<Slot> = self.models.lock().map_err(|_| Self::lock_err())?.iter().filter(|((s, _), _)| *s == scene).map(|(_, v)| v.clone()).collect();
+        let mut killed = false;
+        for slot in slots {
             if let Some(h) = slot.lock().map_err(|_| Self::lock_err())?.harness.as_mut() {
                 h.kill();
-                return Ok(true);
+                killed = true;
             }
         }
-        Ok(false)
+        Ok(killed)
     }
 }

@@ -4,4 +4,5 @@ mod reference;
 mod service;
 mod unavailable;
 mod vectors;
+mod view;
 mod ws;

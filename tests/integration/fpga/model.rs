@@ -85,7 +85,8 @@ async fn a_killed_model_is_restarted_by_the_service() {
             Err(e) => assert!(matches!(e, Error::Unavailable(_)), "a crash is Unavailable, got {e}"),
         }
     }
-    assert_eq!(recovered.expect("the service restarted the model"), first);
+    let again = recovered.expect("the service restarted the model");
+    assert_eq!((again.rgb, again.cycles, again.reentries), (first.rgb, first.cycles, first.reentries));
 }
 
 #[tokio::test]

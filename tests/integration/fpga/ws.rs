@@ -6,19 +6,19 @@ use axum::Router;
 use futures_util::StreamExt;
 use raybeat_api::fpga_ws::{serve_socket, FRAME_MAGIC, HEADER_LEN};
 use raybeat_fpga::model::default_cache_dir;
-use raybeat_fpga::FpgaService;
+use raybeat_fpga::{Clock, FpgaService};
 use raybeat_core::ParamFrame;
 use std::sync::Arc;
 use tokio::sync::watch;
 use tokio_tungstenite::tungstenite::Message;
 
-async fn server(scene: &'static str, rx: watch::Receiver<Arc<ParamFrame>>) -> String {
+async fn server(scene: &'static str, rx: watch::Receiver<Clock>) -> String {
     let svc = Arc::new(FpgaService::with_model(default_cache_dir(), 4, true));
     let app = Router::new().route(
         "/ws",
         get(move |ws: WebSocketUpgrade| {
             let (rx, svc) = (rx.clone(), svc.clone());
-            async move { ws.on_upgrade(move |s| serve_socket(s, scene.to_string(), rx, svc)) }
+            async move { ws.on_upgrade(move |s| serve_socket(s, scene.to_string(), (320, 240), rx, svc)) }
         }),
     );
     let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
@@ -35,7 +35,7 @@ async fn next(ws: &mut (impl StreamExt<Item = Result<Message, tokio_tungstenite:
 async fn each_new_param_frame_yields_an_rgb_frame_and_its_statistics() {
     let mut f = ParamFrame::silent(0.0);
     f.index = 7;
-    let (tx, rx) = watch::channel(Arc::new(f));
+    let (tx, rx) = watch::channel(Arc::new(f) as Clock);
     let url = server("box", rx).await;
     let (mut ws, _) = tokio_tungstenite::connect_async(url).await.unwrap();
     let Message::Binary(b) = next(&mut ws).await else { panic!("binary frame first") };
@@ -49,11 +49,13 @@ async fn each_new_param_frame_yields_an_rgb_frame_and_its_statistics() {
     assert_eq!(stats["type"], "stats");
     assert!(stats["cycles"].as_u64().unwrap() >= (w * h) as u64);
     assert!(stats["mean_iterations"].as_f64().unwrap() > 1.0);
+    assert_eq!((stats["width"].as_u64(), stats["height"].as_u64()), (Some(320), Some(240)), "the size asked for");
+    assert_eq!(stats["board"], 0);
     // a newer frame gives a new image
     let mut g = ParamFrame::silent(1.0);
     g.index = 8;
     g.visual.color_shift = [6.0, 2.0, 1.0, 2.0];
-    tx.send(Arc::new(g)).unwrap();
+    tx.send(Arc::new(g) as Clock).unwrap();
     let Message::Binary(b2) = next(&mut ws).await else { panic!("second frame") };
     assert_eq!(u64::from_le_bytes(b2[8..16].try_into().unwrap()), 8);
     assert_ne!(&b2[HEADER_LEN..], &b[HEADER_LEN..], "the palette changed");
@@ -61,7 +63,7 @@ async fn each_new_param_frame_yields_an_rgb_frame_and_its_statistics() {
 
 #[tokio::test]
 async fn an_unknown_scene_gets_a_json_error() {
-    let (_tx, rx) = watch::channel(Arc::new(ParamFrame::silent(0.0)));
+    let (_tx, rx) = watch::channel(Arc::new(ParamFrame::silent(0.0)) as Clock);
     let url = server("teapot", rx).await;
     let (mut ws, _) = tokio_tungstenite::connect_async(url).await.unwrap();
     let Message::Text(t) = next(&mut ws).await else { panic!("error message") };
