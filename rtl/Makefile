@@ -4,7 +4,7 @@
 #   make check-scenes            scenes/scene_defs.vh is what scenes/scenes.json generates (lint and test run it)
 #   make scene-defs              regenerate scenes/scene_defs.vh from scenes/scenes.json
 #   make synth SCENE=box [CORES=4] [FRAC=18]   yosys statistics of one scene's GPU
-#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0] [SPLIT=2000] [PGO=1]   build the harness, print its path
+#   make sim SCENE=box [CORES=4] [FRAC=18] [OBJ=dir] [COPT=-O0] [SIM_CXX=g++] [SIM_CFLAGS=..] [SPLIT=2000] [PGO=1]   build the harness, print its path
 # Builds go to ../target/fpga-sim, shared with the server's model cache (server/fpga/src/model.rs);
 # every target that writes there creates it first (BUILD=dir moves it).
 SHELL := /bin/bash
@@ -20,15 +20,19 @@ SCENE ?= box
 CORES ?= 4
 FRAC ?= 18
 OPT ?= -O3
-# C++ optimisation of the model. With the model split into functions of at most SPLIT
-# statements (--output-split-cfuncs) -O2 runs as fast as -O3 and builds ~10x faster than
-# the unsplit -O3 model (docs/fpga.md, "Verilator speed").
-COPT ?= -O2
+# The harness's C++ compiler, its optimisation and extra flags for every one of its
+# compiles. Debian's clang++ at -O3 -march=native simulates 1.2-1.4x faster than g++ -O2
+# (docs/fpga.md, "Build flags", side by side with sim/cpu_frames.py; bit-exact, checked by
+# test-gpu-all with TEST_COPT=-O3); g++ -O2 is the fallback without clang. With the model
+# split into functions of at most SPLIT statements (--output-split-cfuncs) a build takes
+# ~30 s instead of ~9 min for the unsplit -O3 model.
+SIM_CXX ?= $(if $(shell command -v clang++ 2>/dev/null),clang++,g++)
+COPT ?= $(if $(filter clang++,$(SIM_CXX)),-O3,-O2)
+SIM_CFLAGS ?= $(if $(filter clang++,$(SIM_CXX)),-march=native,)
 SPLIT ?= 2000
-# The harness's C++ compiler and extra flags for every one of its compiles (docs/fpga.md,
-# "Build flags": each measured side by side with sim/cpu_frames.py).
-SIM_CXX ?= g++
-SIM_CFLAGS ?=
+# Verilator's own speed flags, as its manual recommends for a fast model (docs/fpga.md,
+# "Build flags", has each measured): X values given one fixed value, assertions left out.
+VFLAGS ?= --x-assign fast --x-initial fast --noassert
 # PGO=1: also profile-guided C++ (gcc): build instrumented, render a 160x120 frame of the
 # source camera, rebuild with the profile (three compiles; about 6% fewer CPU seconds).
 PGO ?= 0
@@ -68,15 +72,19 @@ test-float:
 # ---- many different pixels through the whole pipeline, every one against the model
 # the default set covers every block (menger: box, wrap, cross, levels; box_c2: another core
 # count, the iteration cap, fog, shading) in 3 builds; test-gpu-all runs every scene (7 builds)
+# The pipeline frames are built unoptimised (quick to build); TEST_COPT=-O3 TEST_TAG=_O3 (with
+# SIM_CXX/SIM_CFLAGS) checks that an optimised build is bit-exact too.
+TEST_COPT ?= -O0
+TEST_TAG ?= _O0
 GPU_CASES ?= $(VEC)/gpu/box_c4.regs $(VEC)/gpu/box_c2_cap_shade.regs $(VEC)/gpu/menger_c4.regs
 test-gpu:
 	@test -n "$(GPU_CASES)" || { echo "no GPU vectors in $(VEC)/gpu"; exit 1; }
 	@mkdir -p $(BUILD)
 	@for r in $(GPU_CASES); do \
 	  base=$${r%.regs}; name=$$(basename $$base); scene=$$(head -1 $$r | sed 's/^# scene //;s/ .*//'); cores=$$(head -1 $$r | sed 's/.*cores //'); \
-	  $(MAKE) -s sim SCENE=$$scene CORES=$$cores COPT=-O0 OBJ=$(BUILD)/sim_$${scene}_c$${cores}_f18_O0 >/dev/null || exit 1; \
+	  $(MAKE) -s sim SCENE=$$scene CORES=$$cores COPT=$(TEST_COPT) OBJ=$(BUILD)/sim_$${scene}_c$${cores}_f18$(TEST_TAG) >/dev/null || exit 1; \
 	  out=$(BUILD)/gpu-$$name.px; \
-	  ( grep -v '^#' $$r; echo "go $$(realpath -m $$out)"; echo quit ) | $(BUILD)/sim_$${scene}_c$${cores}_f18_O0/harness > $(BUILD)/gpu-$$name.out || exit 1; \
+	  ( grep -v '^#' $$r; echo "go $$(realpath -m $$out)"; echo quit ) | $(BUILD)/sim_$${scene}_c$${cores}_f18$(TEST_TAG)/harness > $(BUILD)/gpu-$$name.out || exit 1; \
 	  if ! head -c 200 $(BUILD)/gpu-$$name.out | head -1 | grep -q '^frame'; then echo "FAIL $$name: $$(head -1 $(BUILD)/gpu-$$name.out)"; exit 1; fi; \
 	  if ! cmp -s $$out $$base.px; then echo "FAIL $$name: pixels differ from the software model:"; diff $$base.px $$out | head -5; exit 1; fi; \
 	  stats=$$(head -1 $(BUILD)/gpu-$$name.out | cut -d' ' -f2-8); want=$$(cat $$base.stats); \
@@ -94,10 +102,11 @@ SIM_DIR = $(if $(OBJ),$(OBJ),$(BUILD)/sim_$(SCENE)_c$(CORES)_f$(FRAC))
 sim:
 	@test "$(call scene_id,$(SCENE))" != bad || { echo "unknown SCENE=$(SCENE) (one of: $(SCENES))"; exit 2; }
 	@mkdir -p $(SIM_DIR)
-	@$(VERILATOR) --cc --exe --build $(OPT) --output-split-cfuncs $(SPLIT) --x-assign fast --x-initial fast --noassert -Wno-fatal -j 2 \
+	@$(VERILATOR) --cc --exe --build $(OPT) --output-split-cfuncs $(SPLIT) $(VFLAGS) -Wno-fatal -j 2 \
 	  -CFLAGS "-DFP_FRAC_INFO=$(FRAC) $(SIM_CFLAGS)" -MAKEFLAGS "OPT_FAST=$(COPT) OPT_SLOW=-O1 OPT_GLOBAL=-O2 CXX=$(SIM_CXX) LINK=$(SIM_CXX)" lint.vlt +define+FP_FRAC=$(FRAC) $(INC) $(SRC) $(abspath sim/harness.cpp) \
 	  --top-module raybeat_top -GSCENE=$(call scene_id,$(SCENE)) -GCORES=$(CORES) -Mdir $(SIM_DIR) -o harness >$(SIM_DIR)/build.log 2>&1 \
 	  || { tail -20 $(SIM_DIR)/build.log; exit 1; }
+	@if [ "$(PGO)" = 1 ] && [ "$(SIM_CXX)" != g++ ]; then echo "PGO=1 is gcc's profile format: add SIM_CXX=g++"; exit 2; fi
 	@if [ "$(PGO)" = 1 ]; then \
 	  pgo() { rm -f $(SIM_DIR)/*.o $(SIM_DIR)/*.a $(SIM_DIR)/harness; \
 	    $(MAKE) -s -C $(SIM_DIR) -f Vraybeat_top.mk OPT_FAST="$(COPT) $$1" OPT_SLOW=-O1 OPT_GLOBAL=-O2 LDFLAGS="$$2" harness >>$(SIM_DIR)/build.log 2>&1 \

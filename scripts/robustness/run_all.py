@@ -30,6 +30,7 @@ SCRIPTS = [
     ("slowloris", "500 / 1100 slow connections"),
     ("idle_sockets", "1000 idle sockets; 20 uploads under the stream"),
     ("minor", "misspelt field, fpga/ws error, 2.5 MB message"),
+    ("fpga_clients", "10 FPGA view clients at once"),
 ]
 
 

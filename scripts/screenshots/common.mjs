@@ -14,9 +14,10 @@ export const arg = (name, dflt) => {
   return i > 0 ? process.argv[i + 1] : dflt;
 };
 
-/** Starts `bin serve` with `extra` arguments; resolves to { server, base } once it prints its URL. */
-export async function startServer(bin, extra = []) {
-  const args = ['serve', '--addr', '127.0.0.1:0', '--data', mkdtempSync(join(tmpdir(), 'raybeat-shots-')), '--web', join(root, 'web/dist'), ...extra];
+/** Starts `bin serve` with `extra` arguments (and a temporary data folder unless `data`
+ * names one); resolves to { server, base } once it prints its URL. */
+export async function startServer(bin, extra = [], data = undefined) {
+  const args = ['serve', '--addr', '127.0.0.1:0', '--data', data ?? mkdtempSync(join(tmpdir(), 'raybeat-shots-')), '--web', join(root, 'web/dist'), ...extra];
   const server = spawn(bin, args, { stdio: ['ignore', 'pipe', 'inherit'] });
   const base = await new Promise((ok, fail) => {
     server.stdout.on('data', (b) => {

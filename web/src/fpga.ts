@@ -4,6 +4,7 @@
 // `stats` / `error` messages.
 
 import { api } from './api';
+import { FPGA_SIZES, FpgaSizeController, type FpgaSize } from './fpga_size';
 
 // The FPGA scene table: rtl/scenes/scenes.json (its "fields" say what each field means),
 // served by GET /api/fpga/scenes. The page fetches it once at start.
@@ -43,30 +44,70 @@ export function fpgaSceneFor(table: FpgaSceneTable, scene: string | undefined): 
   return table.scenes.find((s) => scene !== undefined && s.webgpu_scene === scene)?.name ?? table.default_scene;
 }
 
-export function startFpgaView(scene: string, canvas: HTMLCanvasElement, stats: HTMLElement): () => void {
-  const ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/api/fpga/ws?scene=${encodeURIComponent(scene)}`);
-  ws.binaryType = 'arraybuffer';
-  // After stop() this socket's late messages and close must not touch a newer view's text.
+/** What the view shows beside its image, also read by the browser test. */
+export interface FpgaViewState {
+  size: FpgaSize;
+  /** Frames a second over the last window. */
+  fps: number | null;
+  /** Median of the last frames' (WebGPU song time at drawing - the frame's song time), s. */
+  lag: number | null;
+  framesDrawn: number;
+}
+
+export interface FpgaViewOptions {
+  /** The song time the WebGPU view shows now (s): frames are drawn when it reaches theirs. */
+  songTime: () => number;
+  /** A fixed size (`?fpga_size=`); otherwise the controller picks it. */
+  size?: string | null;
+}
+
+interface Stats {
+  type: 'stats';
+  seq: number;
+  time: number;
+  width: number;
+  height: number;
+  cycles: number;
+  mean_iterations: number;
+  board: number;
+  boards: number;
+  latency_ms: number;
+}
+
+export function startFpgaView(scene: string, canvas: HTMLCanvasElement, text: HTMLElement, opts: FpgaViewOptions): { stop: () => void; state: FpgaViewState } {
+  const sizes = new FpgaSizeController();
+  const pinned = FPGA_SIZES.indexOf(opts.size as FpgaSize);
+  if (pinned >= 0) sizes.index = pinned;
+  const state: FpgaViewState = { size: sizes.size, fps: null, lag: null, framesDrawn: 0 };
+  const lags: number[] = [];
+  let ws: WebSocket | undefined;
   let stopped = false;
-  ws.onmessage = (e) => {
-    if (stopped) return;
-    if (typeof e.data === 'string') {
-      const m = JSON.parse(e.data);
-      if (m.type === 'error') stats.textContent = `FPGA model: ${m.message}`;
-      else if (m.type === 'stats') {
-        stats.textContent = `FPGA ${scene}: ${Number(m.cycles).toLocaleString()} cycles · ${Number(m.mean_iterations).toFixed(1)} iterations/px · ${Number(m.render_ms).toFixed(0)} ms/frame simulated`;
-      }
-      return;
-    }
-    const buf = e.data as ArrayBuffer;
+  let retry: ReturnType<typeof setTimeout> | undefined;
+  // The binary frame comes first, its stats (with the song time it shows) right after.
+  let pixels: ArrayBuffer | undefined;
+  let shownSeq = -1;
+  let last: Stats | undefined;
+
+  const show = () => {
+    if (!last) return;
+    const fps = state.fps === null ? '…' : state.fps.toFixed(1);
+    const lag = state.lag === null ? '…' : state.lag.toFixed(2);
+    text.textContent = `FPGA ${scene} · ${last.width}x${last.height} · ${fps} fps · lag ${lag} s · board ${last.board + 1}/${last.boards} · ${Number(last.cycles).toLocaleString()} cycles · ${Number(last.mean_iterations).toFixed(1)} iterations/px`;
+  };
+
+  const draw = (buf: ArrayBuffer, st: Stats) => {
+    // frames arrive in order, but a timer set for a later song time may fire after a newer one
+    if (stopped || st.seq <= shownSeq) return;
+    shownSeq = st.seq;
     const head = new DataView(buf, 0, 16);
-    if (buf.byteLength < 16 || String.fromCharCode(head.getUint8(0), head.getUint8(1), head.getUint8(2), head.getUint8(3)) !== 'RBF1') return;
     const w = head.getUint16(4, true);
     const h = head.getUint16(6, true);
     const rgb = new Uint8Array(buf, 16);
     if (w * h * 3 > rgb.length) return;
-    canvas.width = w;
-    canvas.height = h;
+    if (canvas.width !== w || canvas.height !== h) {
+      canvas.width = w;
+      canvas.height = h;
+    }
     const g = canvas.getContext('2d');
     if (!g) return;
     const img = g.createImageData(w, h);
@@ -77,12 +118,78 @@ export function startFpgaView(scene: string, canvas: HTMLCanvasElement, stats: H
       img.data[i * 4 + 3] = 255;
     }
     g.putImageData(img, 0, 0);
+    state.framesDrawn++;
+    lags.push(opts.songTime() - st.time);
+    if (lags.length > 10) lags.shift();
+    state.lag = [...lags].sort((a, b) => a - b)[lags.length >> 1];
+    last = st;
+    show();
   };
-  ws.onclose = () => {
-    if (!stopped) stats.textContent += ' (closed)';
+
+  const connect = () => {
+    if (stopped) return;
+    state.size = sizes.size;
+    const url = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/api/fpga/ws?scene=${encodeURIComponent(scene)}&size=${sizes.size}`;
+    const sock = new WebSocket(url);
+    ws = sock;
+    sock.binaryType = 'arraybuffer';
+    sock.onmessage = (e) => {
+      if (stopped || sock !== ws) return;
+      if (typeof e.data !== 'string') {
+        const buf = e.data as ArrayBuffer;
+        const magic = buf.byteLength >= 16 ? String.fromCharCode(...new Uint8Array(buf, 0, 4)) : '';
+        pixels = magic === 'RBF1' ? buf : undefined;
+        return;
+      }
+      const m = JSON.parse(e.data);
+      if (m.type === 'error') {
+        text.textContent = `FPGA model: ${m.message}`;
+        if (m.code === 'busy') {
+          // the server closes a socket over its process cap and says when to come back
+          clearTimeout(retry);
+          retry = setTimeout(connect, (Number(m.retry_after_s) || 5) * 1000);
+        }
+        return;
+      }
+      if (m.type !== 'stats' || !pixels) return;
+      const buf = pixels;
+      pixels = undefined;
+      sizes.frame(performance.now());
+      // Rendered for the song time it will arrive at: draw it when the WebGPU view gets there.
+      const wait = m.time - opts.songTime();
+      if (wait > 0.01) setTimeout(() => draw(buf, m), Math.min(wait, 1) * 1000);
+      else draw(buf, m);
+    };
+    sock.onclose = () => {
+      if (!stopped && sock === ws && !retry) text.textContent += ' (closed)';
+    };
+    sock.onopen = () => {
+      retry = undefined;
+    };
   };
-  return () => {
-    stopped = true;
-    ws.close();
+
+  // The size follows the measured rate (unless pinned): a change reconnects at the new size.
+  const every = setInterval(() => {
+    const changed = sizes.check(performance.now());
+    state.fps = sizes.fps;
+    show();
+    if (changed && pinned < 0) {
+      ws?.close();
+      shownSeq = -1;
+      lags.length = 0;
+      connect();
+    } else if (changed) {
+      sizes.index = pinned;
+    }
+  }, 500);
+  connect();
+  return {
+    state,
+    stop: () => {
+      stopped = true;
+      clearInterval(every);
+      clearTimeout(retry);
+      ws?.close();
+    },
   };
 }

@@ -5,7 +5,7 @@ import { FrameSocket } from './net';
 import { Player } from './player';
 import { createRenderer, setRenderScale, type Renderer } from './renderer';
 import { LADDER, QualityController } from './quality';
-import { fpgaSceneFor, loadFpgaScenes, startFpgaView, type FpgaSceneTable } from './fpga';
+import { fpgaSceneFor, loadFpgaScenes, startFpgaView, type FpgaSceneTable, type FpgaViewState } from './fpga';
 import { isTypingTarget } from './keys';
 import { LibraryView } from './library_view';
 import { startMic } from './mic';
@@ -19,6 +19,7 @@ let renderer: Renderer | undefined;
 let stopMic: (() => void) | undefined;
 let stopFpga: (() => void) | undefined;
 let fpgaScene = '';
+let fpgaView: FpgaViewState | undefined;
 // The FPGA scene table, fetched once at start-up; if that failed, the error the FPGA view shows.
 let fpgaScenes: FpgaSceneTable | Error = new Error('the FPGA scene table is not loaded yet');
 
@@ -29,7 +30,9 @@ const startFpga = () => {
     return;
   }
   fpgaScene = fpgaSceneFor(fpgaScenes, params?.scene);
-  stopFpga = startFpgaView(fpgaScene, el.fpgaCanvas, el.fpgaStats);
+  const view = startFpgaView(fpgaScene, el.fpgaCanvas, el.fpgaStats, { songTime: () => player.displayTime(), size: new URLSearchParams(location.search).get('fpga_size') });
+  fpgaView = view.state;
+  stopFpga = view.stop;
 };
 
 // The library panel (library_view.ts): a click on a row plays that song.
@@ -241,4 +244,4 @@ const loop = (now: number) => {
 requestAnimationFrame(loop);
 
 // Hooks for the browser test (tests/browser.test.ts) and for people poking in the console.
-Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, selectSong, refreshSongs, library, setRenderScale, quality } });
+Object.assign(window, { raybeat: { socket, player, get renderer() { return renderer; }, get fpga() { return fpgaView; }, selectSong, refreshSongs, library, setRenderScale, quality } });

@@ -158,7 +158,7 @@ describe('the page', () => {
     await page.click('#fpga');
     expect(await page.$eval('#fpga-view', (e) => (e as HTMLElement).hidden)).toBe(false);
     await page.waitForFunction(() => /cycles/.test(document.getElementById('fpga-stats')!.textContent ?? ''), null, { timeout: 280000, polling: 500 });
-    expect(await page.$eval('#fpga-stats', (e) => e.textContent)).toMatch(/^FPGA box: [\d,]+ cycles/);
+    expect(await page.$eval('#fpga-stats', (e) => e.textContent)).toMatch(/^FPGA box · 320x240 · .* fps · lag .* s · board 1\/\d+ · [\d,]+ cycles/);
     const image = () =>
       page.evaluate(() => {
         const c = document.getElementById('fpga-canvas') as HTMLCanvasElement;
@@ -182,6 +182,13 @@ describe('the page', () => {
       next = await image();
     }
     expect(next.sum).not.toBe(first.sum);
+    // what the view measures of itself (rate, lag behind the WebGPU view): logged, not timed
+    // here (a shared machine); scripts/fpga/view_rate.mjs measures it for docs/fpga.md
+    await sleep(4000);
+    const st = await page.evaluate(() => (window as any).raybeat.fpga);
+    console.log(`FPGA view: ${st.size}, ${st.fps?.toFixed(1)} fps, lag ${st.lag?.toFixed(3)} s, ${st.framesDrawn} frames drawn`);
+    expect(st.framesDrawn).toBeGreaterThan(1);
+    expect(Number.isFinite(st.lag)).toBe(true);
     await page.screenshot({ path: join(artifacts, 'page-fpga.png') });
     await page.click('#fpga');
     expect(await page.$eval('#fpga-view', (e) => (e as HTMLElement).hidden)).toBe(true);

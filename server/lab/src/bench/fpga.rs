@@ -16,9 +16,25 @@ use crate::stats::median;
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// Sections to run: speed, cores, fidelity (comma separated).
+    /// Sections to run: speed, cores, fidelity, boards (comma separated; boards, the
+    /// view's frames a second against K, is not in the default set: minutes of simulation).
     #[arg(long, default_value = "speed,cores,fidelity")]
     pub sections: String,
+    /// Boards K for the boards section (default 1 to the core count).
+    #[arg(long)]
+    pub boards: Option<String>,
+    /// View sizes for the boards section.
+    #[arg(long, default_value = "160x120,320x240,640x480")]
+    pub boards_sizes: String,
+    /// Scenes for the boards section.
+    #[arg(long, default_value = "box,crosses")]
+    pub boards_scenes: String,
+    /// Seconds each boards measurement counts frames (after its warm-up).
+    #[arg(long, default_value_t = 8.0)]
+    pub boards_seconds: f64,
+    /// Chart of the boards section (data as .json, SVG + PNG beside it).
+    #[arg(long)]
+    pub boards_chart: Option<std::path::PathBuf>,
     /// Frames per Verilator measurement (the median is reported).
     #[arg(long, default_value_t = 3)]
     pub frames: usize,
@@ -67,8 +83,8 @@ fn parse_list(s: &str, what: &str) -> raybeat_core::Result<Vec<u32>> {
 pub fn bench(a: BenchArgs) -> anyhow::Result<()> {
     let sections: Vec<&str> = a.sections.split(',').map(str::trim).collect();
     for s in &sections {
-        if !["speed", "cores", "fidelity"].contains(s) {
-            return Err(Error::bad_input("--sections", format!("unknown section '{s}' (speed, cores, fidelity)")).into());
+        if !["speed", "cores", "fidelity", "boards"].contains(s) {
+            return Err(Error::bad_input("--sections", format!("unknown section '{s}' (speed, cores, fidelity, boards)")).into());
         }
     }
     if a.frames == 0 {
@@ -83,6 +99,23 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<()> {
     if sections.contains(&"fidelity") {
         let (w, h) = parse_size(&a.fidelity_size, "--fidelity-size", 640, 480)?;
         bench_fidelity(w, h, a.synth, a.chart.as_deref())?;
+    }
+    if sections.contains(&"boards") {
+        let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+        let ks: Vec<usize> = match &a.boards {
+            Some(s) => parse_list(s, "--boards")?.into_iter().map(|k| k.max(1) as usize).collect(),
+            None => (1..=cores).collect(),
+        };
+        let sizes = a
+            .boards_sizes
+            .split(',')
+            .map(|s| raybeat_fpga::registers::parse_view_size(s.trim()))
+            .collect::<raybeat_core::Result<Vec<_>>>()?;
+        let scenes = a.boards_scenes.split(',').map(|s| FpgaScene::parse(s.trim())).collect::<raybeat_core::Result<Vec<_>>>()?;
+        if !(a.boards_seconds > 0.0) {
+            return Err(Error::bad_input("--boards-seconds", "must be positive").into());
+        }
+        super::fpga_boards::bench_boards(&scenes, &sizes, &ks, a.boards_seconds, a.boards_chart.as_deref())?;
     }
     Ok(())
 }

@@ -5,6 +5,7 @@
 //! * [`render`]   cone marching on/off per scene; error against time ([`render_diagnose`]
 //!   attributes the cone on/off differences)
 //! * [`fpga`]     the Verilator model's speed, cycles against cores, fidelity against f32
+//! * [`fpga_boards`] the FPGA view's frames a second against boards K and size
 //! * [`server`]   WebSocket load against a real server on loopback
 //! * [`library`]  a music folder of N songs: first scan, memory, restart, query latency
 //! * [`chart`]    the chart data the benches write (drawn by scripts/charts/draw.py)
@@ -12,6 +13,7 @@
 pub mod analysis;
 pub mod chart;
 pub mod fpga;
+pub mod fpga_boards;
 pub mod library;
 pub mod render;
 pub mod render_diagnose;
