@@ -6,12 +6,22 @@
 //! `sum_k decay^k * oss(j - k P)` over the last `profile_beats` beats (fractional positions
 //! interpolated), smooths the scores circularly, and takes the best as the anchor of a beat
 //! grid. The next beat is the first grid point at least half a period after the previous
-//! beat; it is emitted in the hop where the playback clock passes it, stamped with the grid
-//! time. Where the last beats hold no onsets (a quiet passage, a break) the grid free-runs
-//! from the last beat at the last good tempo.
+//! beat on the grid (and at least [`MIN_GAP`] of a period after the previous beat emitted);
+//! it is emitted in the hop where the playback clock passes it, stamped with the grid time.
+//! Where the last beats hold no onsets (a quiet passage, a break) the grid free-runs from the
+//! last beat at the last good tempo.
 
 use serde::{Deserialize, Serialize};
 
+/// The closest two emitted beats may be, as a fraction of the period followed when the later
+/// one is placed. The grid's own rule (half a period after the last beat on the grid) keeps
+/// beats this far apart while the grid reference is the beat emitted; after
+/// [`BeatTracker::shift_grid`] moves the reference back, only this floor stops the moved
+/// grid from landing on (or a hair before) the beat just emitted. Below 0.5, so that the
+/// moved grid's first point, half a period after the last beat, is still let through when
+/// the tempo estimate has crept up a little since (at 0.5 exactly, rounding alone could push
+/// that beat a whole period later).
+pub const MIN_GAP: f64 = 0.4;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -54,6 +64,10 @@ pub struct BeatTracker {
     smoothed: Vec<f64>,
     /// Time of the last emitted beat.
     pub last_beat: Option<f64>,
+    /// Where the followed grid puts the last beat: the beat emitted, or where
+    /// [`Self::shift_grid`] moved it. The grid's phase and its next point are reckoned from
+    /// here; the spacing of the emitted beats from [`Self::last_beat`].
+    grid_beat: Option<f64>,
     /// Period in seconds of the grid currently followed.
     pub period_s: f64,
 }
@@ -76,6 +90,7 @@ impl BeatTracker {
             since_update: 0,
             smoothed: Vec::with_capacity(max_p),
             last_beat: None,
+            grid_beat: None,
             period_s: 0.5,
         }
     }
@@ -101,18 +116,28 @@ impl BeatTracker {
             self.since_update = 0;
             self.anchor = self.find_anchor(period / self.hop_s);
         }
-        let cand = match self.anchor {
+        let mut cand = match self.anchor {
             Some(anchor) => {
-                let after = match self.last_beat {
-                    Some(lb) => lb + 0.5 * period,
-                    None => now - self.hop_s,
+                let after = match (self.grid_beat, self.last_beat) {
+                    (Some(gb), Some(lb)) => (gb + 0.5 * period).max(lb + MIN_GAP * period),
+                    _ => now - self.hop_s,
                 };
                 anchor + ((after - anchor) / period).ceil() * period
             }
-            None => self.last_beat? + period,
+            None => self.grid_beat? + period,
         };
+        // The refractory floor, decided here where the beat is placed: a grid point too close
+        // to the beat just emitted is not a second beat, the one a period on is. (It binds
+        // only after a grid move, or where the rounding of the ceil above put the point a
+        // hair under the floor; on an unmoved grid the points are half a period out.)
+        if let Some(lb) = self.last_beat {
+            while cand < lb + MIN_GAP * period {
+                cand += period;
+            }
+        }
         if cand <= now {
             self.last_beat = Some(cand);
+            self.grid_beat = Some(cand);
             return Some(cand);
         }
         None
@@ -121,10 +146,15 @@ impl BeatTracker {
     /// Moves the followed grid by `by_s` (the harmonic cue's half-period phase correction,
     /// [`super::harmony`]): the next beat falls on the moved grid, and the phase inertia then
     /// holds the grid there against the onset profile's pull back to the other phase.
+    ///
+    /// Only the grid moves: the beat already emitted stays where it was, and the next beat
+    /// keeps at least [`MIN_GAP`] of a period from it (moved back by a whole followed period,
+    /// which is what half an undoubled period is when the clock follows the doubled tempo,
+    /// the grid's next point is the beat just emitted).
     pub fn shift_grid(&mut self, by_s: f64) {
-        if let Some(lb) = self.last_beat {
-            let moved = lb + by_s;
-            self.last_beat = Some(moved);
+        if let Some(gb) = self.grid_beat {
+            let moved = gb + by_s;
+            self.grid_beat = Some(moved);
             self.anchor = Some(moved);
         }
     }
@@ -178,7 +208,7 @@ impl BeatTracker {
         self.smoothed.clear();
         // Where the followed grid puts the latest beat, as a candidate index (fractional).
         let t_newest = self.time_of(newest);
-        let grid_q = self.last_beat.map(|lb| (t_newest - lb).rem_euclid(p * self.hop_s) / self.hop_s);
+        let grid_q = self.grid_beat.map(|gb| (t_newest - gb).rem_euclid(p * self.hop_s) / self.hop_s);
         let (c, w) = (self.cfg.continuity as f64, self.cfg.continuity_width as f64);
         for q in 0..cands {
             // circular neighbours without a divide each
@@ -216,5 +246,114 @@ impl BeatTracker {
         let delta = if den.abs() > 1e-12 { (0.5 * (r - l) / den).clamp(-0.5, 0.5) } else { 0.0 };
         // Larger q is older: +delta along q means earlier in time.
         Some(self.time_of(newest - best_q as f64 - delta))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    const HOP_S: f64 = 256.0 / 44_100.0;
+
+    /// Steps the tracker over `hops` hops of `oss(hop)` at `bpm(hop)`, calling `shift(hop,
+    /// tracker)` after every emitted beat, and checks every beat against the one before: later,
+    /// and at least 0.4 of the period the tracker followed when it placed the beat. Returns
+    /// the beats.
+    fn run(
+        t: &mut BeatTracker,
+        hops: u64,
+        oss: impl Fn(u64) -> f32,
+        bpm: impl Fn(u64) -> Option<f32>,
+        mut shift: impl FnMut(u64, &mut BeatTracker),
+    ) -> Vec<f64> {
+        let mut beats: Vec<f64> = Vec::new();
+        for h in 0..hops {
+            let now = (h + 1) as f64 * HOP_S;
+            if let Some(b) = t.step(oss(h), now, bpm(h)) {
+                assert!(b <= now, "beat {b} placed in the future at {now}");
+                if let Some(&prev) = beats.last() {
+                    let gap = b - prev;
+                    assert!(gap >= 0.4 * t.period_s, "beat {b:.4} only {gap:.5} s after {prev:.4} (period {:.4})", t.period_s);
+                }
+                beats.push(b);
+                shift(h, t);
+            }
+        }
+        beats
+    }
+
+    /// A pulse on the hop nearest every multiple of `period_s`.
+    fn pulses(period_s: f64) -> impl Fn(u64) -> f32 {
+        move |h| {
+            let t = h as f64 * HOP_S;
+            let k = (t / period_s).round();
+            if (t - k * period_s).abs() < 0.5 * HOP_S { 1.0 } else { 0.0 }
+        }
+    }
+
+    #[test]
+    fn a_grid_moved_back_by_a_whole_followed_period_does_not_emit_the_last_beat_again() {
+        // The analyzer moves the grid back by half the undoubled period when the harmonic cue
+        // says the beat is off phase; when the clock then follows the doubled tempo, that is
+        // one whole followed period, and the moved grid's next point is the beat just emitted.
+        // Measured from the moved time, "half a period after the last beat" let that beat out
+        // again (a beat list going back by under a millisecond, a pulse firing twice).
+        let period = 0.34;
+        let mut t = BeatTracker::new(HOP_S, 0.0, 2.0, BeatConfig::default());
+        let mut shifted = false;
+        let beats = run(&mut t, (30.0 / HOP_S) as u64, pulses(period), |_| Some((60.0 / period) as f32), |h, t| {
+            if !shifted && h as f64 * HOP_S > 10.0 {
+                shifted = true;
+                t.shift_grid(-period);
+            }
+        });
+        assert!(shifted);
+        // one beat per pulse throughout: the shift neither repeated a beat nor lost one
+        let after: Vec<f64> = beats.iter().copied().filter(|b| *b > 10.0 && *b < 29.0).collect();
+        assert!(((after.len() as f64) - 19.0 / period).abs() <= 1.0, "{} beats in 19 s", after.len());
+    }
+
+    #[test]
+    fn random_onsets_tempo_jumps_and_grid_moves_keep_beats_apart() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        for case in 0..200 {
+            let hops = (rng.random_range(5.0..40.0) / HOP_S) as u64;
+            // onsets: random pulses (some cases dense, some sparse), noise, silent stretches
+            let density = rng.random_range(0.0..0.3f64);
+            let noise = rng.random_range(0.0..0.2f32);
+            let silent_from = rng.random_range(0..hops);
+            let silent_len = rng.random_range(0..hops / 2 + 1);
+            let oss: Vec<f32> = (0..hops)
+                .map(|h| {
+                    if (silent_from..silent_from + silent_len).contains(&h) {
+                        0.0
+                    } else if rng.random_bool(density) {
+                        rng.random_range(0.2..2.0)
+                    } else {
+                        noise * rng.random::<f32>()
+                    }
+                })
+                .collect();
+            // tempo: piecewise constant with jumps anywhere in 30-300 BPM, with gaps of no tempo
+            let mut tempo = Vec::with_capacity(hops as usize);
+            let mut bpm = Some(rng.random_range(30.0..300.0f32));
+            for _ in 0..hops {
+                if rng.random_bool(0.005) {
+                    bpm = if rng.random_bool(0.1) { None } else { Some(rng.random_range(30.0..300.0)) };
+                }
+                tempo.push(bpm);
+            }
+            let p = |t: &BeatTracker| t.period_s;
+            let mut t = BeatTracker::new(HOP_S, rng.random_range(0.0..0.02), 2.0, BeatConfig::default());
+            let moves: Vec<f64> = (0..hops).map(|_| if rng.random_bool(0.02) { [-1.0, -0.5, 0.5, 1.0][rng.random_range(0..4)] } else { 0.0 }).collect();
+            let beats = run(&mut t, hops, |h| oss[h as usize], |h| tempo[h as usize], |h, t| {
+                let by = moves[h as usize] * p(t);
+                if by != 0.0 {
+                    t.shift_grid(by);
+                }
+            });
+            assert!(beats.windows(2).all(|w| w[1] > w[0]), "case {case}");
+        }
     }
 }
