@@ -6,22 +6,37 @@
 //! `sum_k decay^k * oss(j - k P)` over the last `profile_beats` beats (fractional positions
 //! interpolated), smooths the scores circularly, and takes the best as the anchor of a beat
 //! grid. The next beat is the first grid point at least half a period after the previous
-//! beat on the grid (and at least [`MIN_GAP`] of a period after the previous beat emitted);
-//! it is emitted in the hop where the playback clock passes it, stamped with the grid time.
-//! Where the last beats hold no onsets (a quiet passage, a break) the grid free-runs from the
-//! last beat at the last good tempo.
+//! beat on the grid, at least [`MIN_GAP`] of a period after the moment the previous beat was
+//! emitted, and at most [`MAX_LATE`] of a period before the clock; it is emitted in the hop
+//! where the playback clock passes it, stamped with the grid time. Where the last beats hold
+//! no onsets (a quiet passage, a break) the grid free-runs from the last beat at the last
+//! good tempo.
 
 use serde::{Deserialize, Serialize};
 
-/// The closest two emitted beats may be, as a fraction of the period followed when the later
-/// one is placed. The grid's own rule (half a period after the last beat on the grid) keeps
-/// beats this far apart while the grid reference is the beat emitted; after
-/// [`BeatTracker::shift_grid`] moves the reference back, only this floor stops the moved
-/// grid from landing on (or a hair before) the beat just emitted. Below 0.5, so that the
-/// moved grid's first point, half a period after the last beat, is still let through when
-/// the tempo estimate has crept up a little since (at 0.5 exactly, rounding alone could push
-/// that beat a whole period later).
+/// The closest two beats may follow each other, as a fraction of the period followed when the
+/// later one is placed, counted from the moment the earlier one was emitted (its pulse): so
+/// both the beat times and the pulses the frames carry are this far apart. The grid's own
+/// rule (half a period after the last beat on the grid) keeps beats this far apart on an
+/// unmoved grid with beats emitted on time; this floor binds where it does not:
+/// * after [`BeatTracker::shift_grid`] moves the grid reference back, the moved grid could
+///   land on (or a hair before) the beat just emitted;
+/// * after a beat emitted late (a grid correction or a tempo change put it behind the
+///   clock), the next grid point could fall due a few milliseconds after it, a second pulse.
+///
+/// Below 0.5, so that the moved grid's first point, half a period after the last beat, is
+/// still let through when the tempo estimate has crept up a little since (at 0.5 exactly,
+/// rounding alone could push that beat a whole period later).
 pub const MIN_GAP: f64 = 0.4;
+
+/// How far behind the clock, as a fraction of the period, a grid point may still be emitted
+/// as a beat. A grid correction or a tempo change can move the next grid point well into the
+/// past; emitted then, its pulse would come that late, and the next point, due a moment
+/// later, would be held back by [`MIN_GAP`]: the beat in time would give way to the stale
+/// one. A quarter period is where a late pulse falls nearer the off-beat eighth note than its
+/// own beat. On the ten rendered songs, the Amen loop and the demo (2075 beats) one beat is
+/// emitted 0.235 of a period late and 99.9% of them under 8 ms late: this bound moves none.
+pub const MAX_LATE: f64 = 0.25;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -64,6 +79,8 @@ pub struct BeatTracker {
     smoothed: Vec<f64>,
     /// Time of the last emitted beat.
     pub last_beat: Option<f64>,
+    /// Clock time (`now`) of the hop that emitted it: its pulse.
+    emitted_at: Option<f64>,
     /// Where the followed grid puts the last beat: the beat emitted, or where
     /// [`Self::shift_grid`] moved it. The grid's phase and its next point are reckoned from
     /// here; the spacing of the emitted beats from [`Self::last_beat`].
@@ -90,6 +107,7 @@ impl BeatTracker {
             since_update: 0,
             smoothed: Vec::with_capacity(max_p),
             last_beat: None,
+            emitted_at: None,
             grid_beat: None,
             period_s: 0.5,
         }
@@ -116,27 +134,32 @@ impl BeatTracker {
             self.since_update = 0;
             self.anchor = self.find_anchor(period / self.hop_s);
         }
-        let mut cand = match self.anchor {
-            Some(anchor) => {
-                let after = match (self.grid_beat, self.last_beat) {
-                    (Some(gb), Some(lb)) => (gb + 0.5 * period).max(lb + MIN_GAP * period),
-                    _ => now - self.hop_s,
-                };
-                anchor + ((after - anchor) / period).ceil() * period
-            }
-            None => self.grid_beat? + period,
+        // The earliest time the next beat may have: after the pulse of the last one by
+        // MIN_GAP and not more than MAX_LATE behind the clock; the first beat only from
+        // this hop on.
+        let floor = match self.emitted_at {
+            Some(e) => (e + MIN_GAP * period).max(now - MAX_LATE * period),
+            None => now - self.hop_s,
         };
-        // The refractory floor, decided here where the beat is placed: a grid point too close
-        // to the beat just emitted is not a second beat, the one a period on is. (It binds
-        // only after a grid move, or where the rounding of the ceil above put the point a
-        // hair under the floor; on an unmoved grid the points are half a period out.)
-        if let Some(lb) = self.last_beat {
-            while cand < lb + MIN_GAP * period {
+        // The first point of the grid (the onset profile's anchor, else the last beat's grid
+        // free-running) at least half a period after the last beat on the grid and not
+        // under the floor.
+        let (origin, after) = match (self.anchor, self.grid_beat) {
+            (Some(anchor), Some(gb)) => (anchor, (gb + 0.5 * period).max(floor)),
+            (Some(anchor), None) => (anchor, floor),
+            (None, Some(gb)) => (gb, (gb + 0.5 * period).max(floor)),
+            (None, None) => return None,
+        };
+        let mut cand = origin + ((after - origin) / period).ceil() * period;
+        // the ceil's rounding can leave the point a hair under a floor that binds
+        if self.emitted_at.is_some() {
+            while cand < floor {
                 cand += period;
             }
         }
         if cand <= now {
             self.last_beat = Some(cand);
+            self.emitted_at = Some(now);
             self.grid_beat = Some(cand);
             return Some(cand);
         }
@@ -258,8 +281,9 @@ mod tests {
 
     /// Steps the tracker over `hops` hops of `oss(hop)` at `bpm(hop)`, calling `shift(hop,
     /// tracker)` after every emitted beat, and checks every beat against the one before: later,
-    /// and at least 0.4 of the period the tracker followed when it placed the beat. Returns
-    /// the beats.
+    /// and at least 0.4 of the period the tracker followed when it placed the beat after the
+    /// hop that emitted the one before (its pulse), and emitted at most a quarter period late.
+    /// Returns the beats.
     fn run(
         t: &mut BeatTracker,
         hops: u64,
@@ -268,15 +292,19 @@ mod tests {
         mut shift: impl FnMut(u64, &mut BeatTracker),
     ) -> Vec<f64> {
         let mut beats: Vec<f64> = Vec::new();
+        let mut pulse: Option<f64> = None;
         for h in 0..hops {
             let now = (h + 1) as f64 * HOP_S;
             if let Some(b) = t.step(oss(h), now, bpm(h)) {
+                let p = t.period_s;
                 assert!(b <= now, "beat {b} placed in the future at {now}");
-                if let Some(&prev) = beats.last() {
-                    let gap = b - prev;
-                    assert!(gap >= 0.4 * t.period_s, "beat {b:.4} only {gap:.5} s after {prev:.4} (period {:.4})", t.period_s);
+                assert!(now - b <= 0.25 * p + 1e-9, "beat {b:.4} emitted at {now:.4}, over a quarter period {p:.4} late");
+                if let (Some(&prev), Some(e)) = (beats.last(), pulse) {
+                    assert!(b > prev, "beat {b:.4} after {prev:.4}");
+                    assert!(b - e >= 0.4 * p, "beat {b:.4} only {:.5} s after the pulse of {prev:.4} at {e:.4} (period {p:.4})", b - e);
                 }
                 beats.push(b);
+                pulse = Some(now);
                 shift(h, t);
             }
         }
@@ -312,6 +340,26 @@ mod tests {
         // one beat per pulse throughout: the shift neither repeated a beat nor lost one
         let after: Vec<f64> = beats.iter().copied().filter(|b| *b > 10.0 && *b < 29.0).collect();
         assert!(((after.len() as f64) - 19.0 / period).abs() <= 1.0, "{} beats in 19 s", after.len());
+    }
+
+    #[test]
+    fn a_tempo_doubling_under_the_clock_fires_no_second_pulse_and_drops_the_stale_beat() {
+        // Pulses every 0.32 s followed at half that tempo (every other pulse) until the
+        // clock switches to the pulses' own tempo. The new grid's point between the last
+        // beat and the next is then up to a period in the past: emitted, it pulsed a period
+        // late and the next point followed it within a few milliseconds (two pulses, 5.8 ms
+        // apart, on an eighth-note groove whose tempo estimate left the octave it doubled).
+        let period = 0.32;
+        for j in 0..14 {
+            let switch = ((10.0 + j as f64 * period / 7.0) / HOP_S) as u64;
+            let mut t = BeatTracker::new(HOP_S, 0.0, 2.0, BeatConfig::default());
+            let bpm = |h: u64| Some((60.0 / if h < switch { 2.0 * period } else { period }) as f32);
+            let beats = run(&mut t, (20.0 / HOP_S) as u64, pulses(period), bpm, |_, _| {});
+            // every pulse a beat from a period after the switch: the switch loses at most one
+            let from = switch as f64 * HOP_S + period;
+            let n = beats.iter().filter(|b| **b > from && **b < 19.5).count() as f64;
+            assert!((n - (19.5 - from) / period).abs() <= 1.0, "switch {j}: {n} beats");
+        }
     }
 
     #[test]
