@@ -28,7 +28,7 @@ fn have_fluidsynth() -> bool {
 
 /// The songs cut to their first 90 s and rendered by scripts/analysis/render_songs.sh
 /// (about a minute on two cores; cached): (cut MIDI, wav) pairs.
-fn rendered_songs() -> Result<Vec<(PathBuf, PathBuf)>, String> {
+pub(crate) fn rendered_songs() -> Result<Vec<(PathBuf, PathBuf)>, String> {
     if !Path::new(MIDI_DIR).is_dir() {
         return Err(format!("{MIDI_DIR} missing (apt-get install planetblupi-music-midi)"));
     }
@@ -56,7 +56,7 @@ fn rendered_songs() -> Result<Vec<(PathBuf, PathBuf)>, String> {
 
 /// Skips (with the reason printed) unless RAYBEAT_REQUIRE_MUSIC=1, which scripts/test.sh
 /// sets because it installs every tool: there a missing tool is a failure, not a skip.
-fn skip_or_fail(what: &str, why: String) {
+pub(crate) fn skip_or_fail(what: &str, why: String) {
     if std::env::var("RAYBEAT_REQUIRE_MUSIC").is_ok_and(|v| v == "1") {
         panic!("{what}: {why}");
     }
