@@ -6,12 +6,37 @@
 //! `sum_k decay^k * oss(j - k P)` over the last `profile_beats` beats (fractional positions
 //! interpolated), smooths the scores circularly, and takes the best as the anchor of a beat
 //! grid. The next beat is the first grid point at least half a period after the previous
-//! beat; it is emitted in the hop where the playback clock passes it, stamped with the grid
-//! time. Where the last beats hold no onsets (a quiet passage, a break) the grid free-runs
-//! from the last beat at the last good tempo.
+//! beat on the grid, at least [`MIN_GAP`] of a period after the moment the previous beat was
+//! emitted, and at most [`MAX_LATE`] of a period before the clock; it is emitted in the hop
+//! where the playback clock passes it, stamped with the grid time. Where the last beats hold
+//! no onsets (a quiet passage, a break) the grid free-runs from the last beat at the last
+//! good tempo.
 
 use serde::{Deserialize, Serialize};
 
+/// The closest two beats may follow each other, as a fraction of the period followed when the
+/// later one is placed, counted from the moment the earlier one was emitted (its pulse): so
+/// both the beat times and the pulses the frames carry are this far apart. The grid's own
+/// rule (half a period after the last beat on the grid) keeps beats this far apart on an
+/// unmoved grid with beats emitted on time; this floor binds where it does not:
+/// * after [`BeatTracker::shift_grid`] moves the grid reference back, the moved grid could
+///   land on (or a hair before) the beat just emitted;
+/// * after a beat emitted late (a grid correction or a tempo change put it behind the
+///   clock), the next grid point could fall due a few milliseconds after it, a second pulse.
+///
+/// Below 0.5, so that the moved grid's first point, half a period after the last beat, is
+/// still let through when the tempo estimate has crept up a little since (at 0.5 exactly,
+/// rounding alone could push that beat a whole period later).
+pub const MIN_GAP: f64 = 0.4;
+
+/// How far behind the clock, as a fraction of the period, a grid point may still be emitted
+/// as a beat. A grid correction or a tempo change can move the next grid point well into the
+/// past; emitted then, its pulse would come that late, and the next point, due a moment
+/// later, would be held back by [`MIN_GAP`]: the beat in time would give way to the stale
+/// one. A quarter period is where a late pulse falls nearer the off-beat eighth note than its
+/// own beat. On the ten rendered songs, the Amen loop and the demo (2075 beats) one beat is
+/// emitted 0.235 of a period late and 99.9% of them under 8 ms late: this bound moves none.
+pub const MAX_LATE: f64 = 0.25;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -54,6 +79,12 @@ pub struct BeatTracker {
     smoothed: Vec<f64>,
     /// Time of the last emitted beat.
     pub last_beat: Option<f64>,
+    /// Clock time (`now`) of the hop that emitted it: its pulse.
+    emitted_at: Option<f64>,
+    /// Where the followed grid puts the last beat: the beat emitted, or where
+    /// [`Self::shift_grid`] moved it. The grid's phase and its next point are reckoned from
+    /// here; the spacing of the emitted beats from [`Self::last_beat`].
+    grid_beat: Option<f64>,
     /// Period in seconds of the grid currently followed.
     pub period_s: f64,
 }
@@ -76,6 +107,8 @@ impl BeatTracker {
             since_update: 0,
             smoothed: Vec::with_capacity(max_p),
             last_beat: None,
+            emitted_at: None,
+            grid_beat: None,
             period_s: 0.5,
         }
     }
@@ -101,18 +134,33 @@ impl BeatTracker {
             self.since_update = 0;
             self.anchor = self.find_anchor(period / self.hop_s);
         }
-        let cand = match self.anchor {
-            Some(anchor) => {
-                let after = match self.last_beat {
-                    Some(lb) => lb + 0.5 * period,
-                    None => now - self.hop_s,
-                };
-                anchor + ((after - anchor) / period).ceil() * period
-            }
-            None => self.last_beat? + period,
+        // The earliest time the next beat may have: after the pulse of the last one by
+        // MIN_GAP and not more than MAX_LATE behind the clock; the first beat only from
+        // this hop on.
+        let floor = match self.emitted_at {
+            Some(e) => (e + MIN_GAP * period).max(now - MAX_LATE * period),
+            None => now - self.hop_s,
         };
+        // The first point of the grid (the onset profile's anchor, else the last beat's grid
+        // free-running) at least half a period after the last beat on the grid and not
+        // under the floor.
+        let (origin, after) = match (self.anchor, self.grid_beat) {
+            (Some(anchor), Some(gb)) => (anchor, (gb + 0.5 * period).max(floor)),
+            (Some(anchor), None) => (anchor, floor),
+            (None, Some(gb)) => (gb, (gb + 0.5 * period).max(floor)),
+            (None, None) => return None,
+        };
+        let mut cand = origin + ((after - origin) / period).ceil() * period;
+        // the ceil's rounding can leave the point a hair under a floor that binds
+        if self.emitted_at.is_some() {
+            while cand < floor {
+                cand += period;
+            }
+        }
         if cand <= now {
             self.last_beat = Some(cand);
+            self.emitted_at = Some(now);
+            self.grid_beat = Some(cand);
             return Some(cand);
         }
         None
@@ -121,10 +169,15 @@ impl BeatTracker {
     /// Moves the followed grid by `by_s` (the harmonic cue's half-period phase correction,
     /// [`super::harmony`]): the next beat falls on the moved grid, and the phase inertia then
     /// holds the grid there against the onset profile's pull back to the other phase.
+    ///
+    /// Only the grid moves: the beat already emitted stays where it was, and the next beat
+    /// keeps at least [`MIN_GAP`] of a period from it (moved back by a whole followed period,
+    /// which is what half an undoubled period is when the clock follows the doubled tempo,
+    /// the grid's next point is the beat just emitted).
     pub fn shift_grid(&mut self, by_s: f64) {
-        if let Some(lb) = self.last_beat {
-            let moved = lb + by_s;
-            self.last_beat = Some(moved);
+        if let Some(gb) = self.grid_beat {
+            let moved = gb + by_s;
+            self.grid_beat = Some(moved);
             self.anchor = Some(moved);
         }
     }
@@ -178,7 +231,7 @@ impl BeatTracker {
         self.smoothed.clear();
         // Where the followed grid puts the latest beat, as a candidate index (fractional).
         let t_newest = self.time_of(newest);
-        let grid_q = self.last_beat.map(|lb| (t_newest - lb).rem_euclid(p * self.hop_s) / self.hop_s);
+        let grid_q = self.grid_beat.map(|gb| (t_newest - gb).rem_euclid(p * self.hop_s) / self.hop_s);
         let (c, w) = (self.cfg.continuity as f64, self.cfg.continuity_width as f64);
         for q in 0..cands {
             // circular neighbours without a divide each
@@ -216,5 +269,139 @@ impl BeatTracker {
         let delta = if den.abs() > 1e-12 { (0.5 * (r - l) / den).clamp(-0.5, 0.5) } else { 0.0 };
         // Larger q is older: +delta along q means earlier in time.
         Some(self.time_of(newest - best_q as f64 - delta))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    const HOP_S: f64 = 256.0 / 44_100.0;
+
+    /// Steps the tracker over `hops` hops of `oss(hop)` at `bpm(hop)`, calling `shift(hop,
+    /// tracker)` after every emitted beat, and checks every beat against the one before: later,
+    /// and at least 0.4 of the period the tracker followed when it placed the beat after the
+    /// hop that emitted the one before (its pulse), and emitted at most a quarter period late.
+    /// Returns the beats.
+    fn run(
+        t: &mut BeatTracker,
+        hops: u64,
+        oss: impl Fn(u64) -> f32,
+        bpm: impl Fn(u64) -> Option<f32>,
+        mut shift: impl FnMut(u64, &mut BeatTracker),
+    ) -> Vec<f64> {
+        let mut beats: Vec<f64> = Vec::new();
+        let mut pulse: Option<f64> = None;
+        for h in 0..hops {
+            let now = (h + 1) as f64 * HOP_S;
+            if let Some(b) = t.step(oss(h), now, bpm(h)) {
+                let p = t.period_s;
+                assert!(b <= now, "beat {b} placed in the future at {now}");
+                assert!(now - b <= 0.25 * p + 1e-9, "beat {b:.4} emitted at {now:.4}, over a quarter period {p:.4} late");
+                if let (Some(&prev), Some(e)) = (beats.last(), pulse) {
+                    assert!(b > prev, "beat {b:.4} after {prev:.4}");
+                    assert!(b - e >= 0.4 * p, "beat {b:.4} only {:.5} s after the pulse of {prev:.4} at {e:.4} (period {p:.4})", b - e);
+                }
+                beats.push(b);
+                pulse = Some(now);
+                shift(h, t);
+            }
+        }
+        beats
+    }
+
+    /// A pulse on the hop nearest every multiple of `period_s`.
+    fn pulses(period_s: f64) -> impl Fn(u64) -> f32 {
+        move |h| {
+            let t = h as f64 * HOP_S;
+            let k = (t / period_s).round();
+            if (t - k * period_s).abs() < 0.5 * HOP_S { 1.0 } else { 0.0 }
+        }
+    }
+
+    #[test]
+    fn a_grid_moved_back_by_a_whole_followed_period_does_not_emit_the_last_beat_again() {
+        // The analyzer moves the grid back by half the undoubled period when the harmonic cue
+        // says the beat is off phase; when the clock then follows the doubled tempo, that is
+        // one whole followed period, and the moved grid's next point is the beat just emitted.
+        // Measured from the moved time, "half a period after the last beat" let that beat out
+        // again (a beat list going back by under a millisecond, a pulse firing twice).
+        let period = 0.34;
+        let mut t = BeatTracker::new(HOP_S, 0.0, 2.0, BeatConfig::default());
+        let mut shifted = false;
+        let beats = run(&mut t, (30.0 / HOP_S) as u64, pulses(period), |_| Some((60.0 / period) as f32), |h, t| {
+            if !shifted && h as f64 * HOP_S > 10.0 {
+                shifted = true;
+                t.shift_grid(-period);
+            }
+        });
+        assert!(shifted);
+        // one beat per pulse throughout: the shift neither repeated a beat nor lost one
+        let after: Vec<f64> = beats.iter().copied().filter(|b| *b > 10.0 && *b < 29.0).collect();
+        assert!(((after.len() as f64) - 19.0 / period).abs() <= 1.0, "{} beats in 19 s", after.len());
+    }
+
+    #[test]
+    fn a_tempo_doubling_under_the_clock_fires_no_second_pulse_and_drops_the_stale_beat() {
+        // Pulses every 0.32 s followed at half that tempo (every other pulse) until the
+        // clock switches to the pulses' own tempo. The new grid's point between the last
+        // beat and the next is then up to a period in the past: emitted, it pulsed a period
+        // late and the next point followed it within a few milliseconds (two pulses, 5.8 ms
+        // apart, on an eighth-note groove whose tempo estimate left the octave it doubled).
+        let period = 0.32;
+        for j in 0..14 {
+            let switch = ((10.0 + j as f64 * period / 7.0) / HOP_S) as u64;
+            let mut t = BeatTracker::new(HOP_S, 0.0, 2.0, BeatConfig::default());
+            let bpm = |h: u64| Some((60.0 / if h < switch { 2.0 * period } else { period }) as f32);
+            let beats = run(&mut t, (20.0 / HOP_S) as u64, pulses(period), bpm, |_, _| {});
+            // every pulse a beat from a period after the switch: the switch loses at most one
+            let from = switch as f64 * HOP_S + period;
+            let n = beats.iter().filter(|b| **b > from && **b < 19.5).count() as f64;
+            assert!((n - (19.5 - from) / period).abs() <= 1.0, "switch {j}: {n} beats");
+        }
+    }
+
+    #[test]
+    fn random_onsets_tempo_jumps_and_grid_moves_keep_beats_apart() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        for case in 0..200 {
+            let hops = (rng.random_range(5.0..40.0) / HOP_S) as u64;
+            // onsets: random pulses (some cases dense, some sparse), noise, silent stretches
+            let density = rng.random_range(0.0..0.3f64);
+            let noise = rng.random_range(0.0..0.2f32);
+            let silent_from = rng.random_range(0..hops);
+            let silent_len = rng.random_range(0..hops / 2 + 1);
+            let oss: Vec<f32> = (0..hops)
+                .map(|h| {
+                    if (silent_from..silent_from + silent_len).contains(&h) {
+                        0.0
+                    } else if rng.random_bool(density) {
+                        rng.random_range(0.2..2.0)
+                    } else {
+                        noise * rng.random::<f32>()
+                    }
+                })
+                .collect();
+            // tempo: piecewise constant with jumps anywhere in 30-300 BPM, with gaps of no tempo
+            let mut tempo = Vec::with_capacity(hops as usize);
+            let mut bpm = Some(rng.random_range(30.0..300.0f32));
+            for _ in 0..hops {
+                if rng.random_bool(0.005) {
+                    bpm = if rng.random_bool(0.1) { None } else { Some(rng.random_range(30.0..300.0)) };
+                }
+                tempo.push(bpm);
+            }
+            let p = |t: &BeatTracker| t.period_s;
+            let mut t = BeatTracker::new(HOP_S, rng.random_range(0.0..0.02), 2.0, BeatConfig::default());
+            let moves: Vec<f64> = (0..hops).map(|_| if rng.random_bool(0.02) { [-1.0, -0.5, 0.5, 1.0][rng.random_range(0..4)] } else { 0.0 }).collect();
+            let beats = run(&mut t, hops, |h| oss[h as usize], |h| tempo[h as usize], |h, t| {
+                let by = moves[h as usize] * p(t);
+                if by != 0.0 {
+                    t.shift_grid(by);
+                }
+            });
+            assert!(beats.windows(2).all(|w| w[1] > w[0]), "case {case}");
+        }
     }
 }
