@@ -21,11 +21,12 @@ CORES ?= 4
 FRAC ?= 18
 OPT ?= -O3
 # The harness's C++ compiler, its optimisation and extra flags for every one of its
-# compiles. Debian's clang++ at -O3 -march=native simulates 1.2-1.4x faster than g++ -O2
-# (docs/fpga.md, "Build flags", side by side with sim/cpu_frames.py; bit-exact, checked by
-# test-gpu-all with TEST_COPT=-O3); g++ -O2 is the fallback without clang. With the model
-# split into functions of at most SPLIT statements (--output-split-cfuncs) a build takes
-# ~30 s instead of ~9 min for the unsplit -O3 model.
+# compiles. Debian's clang++ -O3 -march=native simulates 1.13-1.55x faster (CPU time, median
+# 1.32x; it varies with the machine's load) than g++ -O2, clang++ -O2 about 1.2x (docs/fpga.md,
+# "Build flags", side by side with sim/cpu_frames.py; bit-exact: test-gpu-all passes with
+# TEST_COPT=-O3 SIM_CXX=clang++ SIM_CFLAGS=-march=native). g++ -O2 is the fallback without
+# clang. With the model split into functions of at most SPLIT statements
+# (--output-split-cfuncs) a build takes ~30 s instead of ~9 min for the unsplit -O3 model.
 SIM_CXX ?= $(if $(shell command -v clang++ 2>/dev/null),clang++,g++)
 COPT ?= $(if $(filter clang++,$(SIM_CXX)),-O3,-O2)
 SIM_CFLAGS ?= $(if $(filter clang++,$(SIM_CXX)),-march=native,)

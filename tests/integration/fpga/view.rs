@@ -118,22 +118,23 @@ async fn frames_are_rendered_for_the_song_time_at_which_they_arrive() {
     for _ in 0..4 {
         next_frame(&mut v, Duration::from_secs(60)).await;
     }
-    let mut lag = Vec::new();
-    let mut latency = Vec::new();
+    // Each frame's lag when it arrives, with the lookahead and as it would be without it
+    // (rendered for its dispatch moment, `ahead` earlier in the song).
+    let (mut with, mut without) = (Vec::new(), Vec::new());
     for _ in 0..8 {
         let f = next_frame(&mut v, Duration::from_secs(60)).await;
-        lag.push((song.now() - f.time).abs());
-        latency.push(f.latency_ms / 1e3);
+        let now = song.now();
         assert!(f.ahead_ms > 0.0);
+        with.push((now - f.time).abs());
+        without.push(now - (f.time - f.ahead_ms / 1e3));
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
-    let (lag, latency) = (median(&mut lag), median(&mut latency));
-    eprintln!("median lag at arrival {lag:.3} s, median latency {latency:.3} s");
-    // Without looking ahead the frame would be a whole latency old when it arrives.
-    assert!(lag < 0.5 * latency, "median |arrival song time - frame time| {lag:.3} s against a latency of {latency:.3} s");
+    let (with, without) = (median(&mut with), median(&mut without));
+    eprintln!("median lag at arrival {with:.3} s; without the lookahead {without:.3} s");
+    assert!(with < 0.5 * without, "median |arrival song time - frame time| {with:.3} s against {without:.3} s without looking ahead");
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -38,7 +38,10 @@ async fn each_new_param_frame_yields_an_rgb_frame_and_its_statistics() {
     let (tx, rx) = watch::channel(Arc::new(f) as Clock);
     let url = server("box", rx).await;
     let (mut ws, _) = tokio_tungstenite::connect_async(url).await.unwrap();
-    let Message::Binary(b) = next(&mut ws).await else { panic!("binary frame first") };
+    let b = match next(&mut ws).await {
+        Message::Binary(b) => b,
+        other => panic!("binary frame first, got {other:?}"),
+    };
     assert_eq!(&b[..4], FRAME_MAGIC);
     let (w, h) = (u16::from_le_bytes([b[4], b[5]]) as usize, u16::from_le_bytes([b[6], b[7]]) as usize);
     assert_eq!(u64::from_le_bytes(b[8..16].try_into().unwrap()), 7);
