@@ -4,21 +4,13 @@
 //! looks for it.
 
 use crate::support::repo;
+use super::verilator_or_skip;
 use raybeat_core::Error;
-use raybeat_fpga::model::{build_unless, check_verilator, default_cache_dir, ModelSpec};
+use raybeat_fpga::model::{build_unless, default_cache_dir, ModelSpec};
 use raybeat_fpga::sdf::FpgaScene;
 use raybeat_fpga::{FpgaService, Registers};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-fn verilator_or_skip() -> bool {
-    if check_verilator().is_ok() {
-        return true;
-    }
-    assert!(std::env::var_os("RAYBEAT_REQUIRE_MUSIC").is_none(), "verilator is needed by the full suite");
-    eprintln!("SKIPPED: verilator not installed");
-    false
-}
 
 #[tokio::test]
 async fn over_the_process_cap_a_client_hears_busy_and_idle_models_are_stopped() {

@@ -4,21 +4,13 @@
 //! by the boards' latency so they show the song as it is when they arrive.
 
 use raybeat_core::{Error, ParamFrame};
-use raybeat_fpga::model::{check_verilator, default_cache_dir};
+use raybeat_fpga::model::default_cache_dir;
 use raybeat_fpga::sdf::FpgaScene;
 use raybeat_fpga::{BoardFrame, Clock, FpgaService, FrameAhead, ViewEvent, ViewKey};
+use super::verilator_or_skip;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use tokio::sync::watch;
-
-fn verilator_or_skip() -> bool {
-    if check_verilator().is_ok() {
-        return true;
-    }
-    assert!(std::env::var_os("RAYBEAT_REQUIRE_MUSIC").is_none(), "verilator is needed by the full suite");
-    eprintln!("SKIPPED: verilator not installed");
-    false
-}
 
 /// A song that plays from `t0`: its frame at song time t carries t (and index t x 60).
 struct PlayingSong {
