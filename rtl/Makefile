@@ -22,7 +22,7 @@ FRAC ?= 18
 OPT ?= -O3
 # The harness's C++ compiler, its optimisation and extra flags for every one of its
 # compiles. Debian's clang++ -O3 -march=native simulates 1.13-1.55x faster (CPU time, median
-# 1.32x; it varies with the machine's load) than g++ -O2, clang++ -O2 about 1.2x (docs/fpga.md,
+# 1.33x; it varies with the machine's load) than g++ -O2, clang++ -O2 1.26x (docs/fpga.md,
 # "Build flags", side by side with sim/cpu_frames.py; bit-exact: test-gpu-all passes with
 # TEST_COPT=-O3 SIM_CXX=clang++ SIM_CFLAGS=-march=native). g++ -O2 is the fallback without
 # clang. With the model split into functions of at most SPLIT statements
