@@ -175,11 +175,11 @@ impl FpgaService {
             let cap = me.max_processes;
             if model.harness.is_none() {
                 // Reserve a process slot before building (a build for a client that cannot
-                // run it is waste). At the cap, a board of a scene no view watches any more
-                // (the page switched away), or one nobody has rendered with for a few seconds,
-                // makes room.
+                // run it is waste). At the cap, a board of a scene no view watches (the page
+                // switched away) makes room once unused for a moment. A watched board never
+                // does, however long it has been idle (a paused song renders nothing).
                 let reserve = || me.running.fetch_update(Ordering::AcqRel, Ordering::Acquire, |n| (n < cap).then_some(n + 1)).is_ok();
-                let make_room = || me.reap(|s, idle| idle >= SWITCH_IDLE || (idle >= UNWATCHED_IDLE && !me.watched(s))) > 0;
+                let make_room = || me.reap(|s, idle| idle >= UNWATCHED_IDLE && !me.watched(s)) > 0;
                 if !reserve() && (!make_room() || !reserve()) {
                     return Err(Error::Busy(format!("all {cap} FPGA model processes are in use (other scenes are being watched); try again in a few seconds")));
                 }

@@ -35,6 +35,10 @@ pub(crate) fn rendered_songs() -> Result<Vec<(PathBuf, PathBuf)>, String> {
     if !Path::new(SOUNDFONT).is_file() || !have_fluidsynth() {
         return Err("fluidsynth or TimGM6mb.sf2 missing (apt-get install fluidsynth timgm6mb-soundfont)".into());
     }
+    // Several tests ask for the songs at once (real_music, monotonic): one render at a time,
+    // or two scripts write the same temporary files.
+    static ONE_RENDER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _one = ONE_RENDER.lock().unwrap_or_else(|e| e.into_inner());
     let script = crate::support::repo("scripts/analysis/render_songs.sh");
     let out = Command::new("bash").arg(&script).output().map_err(|e| format!("cannot run {}: {e}", script.display()))?;
     if !out.status.success() {
