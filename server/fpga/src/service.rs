@@ -78,7 +78,8 @@ pub struct FpgaService {
     pub(crate) views: Mutex<HashMap<super::view::ViewKey, std::sync::Weak<super::view::ViewShared>>>,
 }
 
-/// At the process cap, a model unused for this long is stopped to make room for another scene.
+/// How long a page that switched scenes waits before its old scene's board is surely
+/// reapable (tests; the rule itself is [`UNWATCHED_IDLE`] for boards no view watches).
 pub const SWITCH_IDLE: Duration = Duration::from_secs(3);
 /// Niceness of the boards' processes (the library's analysis workers run at the same).
 pub const BOARD_NICE: i32 = 10;
