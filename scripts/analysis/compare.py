@@ -147,11 +147,16 @@ def main():
     table = "\n".join(lines)
     print(table)
     if args.write:
-        p = pathlib.Path(args.write)
-        doc = p.read_text()
-        a, b = "<!-- compare.py:begin -->", "<!-- compare.py:end -->"
-        i, j = doc.index(a) + len(a), doc.index(b)
-        p.write_text(doc[:i] + "\n" + table + "\n" + doc[j:])
+        write_between_markers(args.write, "compare.py", table)
+
+
+def write_between_markers(path, tag, text):
+    """Replaces what stands between `<!-- TAG:begin -->` and `<!-- TAG:end -->` in the file."""
+    p = pathlib.Path(path)
+    doc = p.read_text()
+    a, b = f"<!-- {tag}:begin -->", f"<!-- {tag}:end -->"
+    i, j = doc.index(a) + len(a), doc.index(b)
+    p.write_text(doc[:i] + "\n" + text + "\n" + doc[j:])
 
 
 if __name__ == "__main__":

@@ -420,11 +420,7 @@ def main():
     (CORPUS / "report.md").write_text(text + "\n")
     print(text)
     if args.write:
-        p = pathlib.Path(args.write)
-        doc = p.read_text()
-        a, b = "<!-- corpus/evaluate.py:begin -->", "<!-- corpus/evaluate.py:end -->"
-        i, j = doc.index(a) + len(a), doc.index(b)
-        p.write_text(doc[:i] + "\n" + text + "\n" + doc[j:])
+        compare.write_between_markers(args.write, "corpus/evaluate.py", text)
     print(f"evaluate: {time.perf_counter() - t0:.0f} s", file=sys.stderr)
 
 

@@ -17,12 +17,25 @@ pub const VIEW_SIZES: [(u32, u32); 3] = [(160, 120), (320, 240), (640, 480)];
 
 /// `"WxH"`, one of [`VIEW_SIZES`]; anything else is BadInput naming the sizes offered.
 pub fn parse_view_size(s: &str) -> Result<(u32, u32)> {
-    let offered = || VIEW_SIZES.iter().map(|(w, h)| format!("{w}x{h}")).collect::<Vec<_>>().join(", ");
     let parsed = s.split_once('x').and_then(|(w, h)| Some((w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?)));
     match parsed {
         Some(size) if VIEW_SIZES.contains(&size) => Ok(size),
-        _ => Err(Error::bad_input("size", format!("'{s}' is not a view size; one of {}", offered()))),
+        _ => Err(not_a_view_size(s)),
     }
+}
+
+/// Ok when `width` x `height` is one of [`VIEW_SIZES`].
+pub fn check_view_size(width: u32, height: u32) -> Result<()> {
+    if VIEW_SIZES.contains(&(width, height)) {
+        Ok(())
+    } else {
+        Err(not_a_view_size(&format!("{width}x{height}")))
+    }
+}
+
+fn not_a_view_size(s: &str) -> Error {
+    let offered = VIEW_SIZES.iter().map(|(w, h)| format!("{w}x{h}")).collect::<Vec<_>>().join(", ");
+    Error::bad_input("size", format!("'{s}' is not a view size; one of {offered}"))
 }
 
 /// Register values in host units; [`Registers::bits`] turns them into what the RTL reads.

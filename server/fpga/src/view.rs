@@ -123,7 +123,7 @@ impl FpgaService {
     /// on first use and driven by the newest `clock`. Busy (the process cap) and other
     /// errors arrive as [`ViewEvent::Error`].
     pub fn watch(self: &Arc<Self>, key: ViewKey, clock: watch::Receiver<Clock>) -> Result<Subscription> {
-        super::registers::parse_view_size(&format!("{}x{}", key.width, key.height))?;
+        super::registers::check_view_size(key.width, key.height)?;
         let mut views = self.views.lock().map_err(|_| Error::Internal("fpga views lock poisoned".into()))?;
         views.retain(|_, v| v.strong_count() > 0);
         if let Some(view) = views.get(&key).and_then(Weak::upgrade) {
