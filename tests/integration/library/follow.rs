@@ -94,8 +94,16 @@ fn the_played_song_jumps_the_queue_and_has_frames_before_its_analysis_ends() {
     lib.prioritise("zz-played");
     let t0 = Instant::now();
     let mut saw_growing = false;
+    // How many queued songs had left the queue when the played one started. The play lane
+    // runs beside the worker, so on a loaded machine the six short songs may well *finish*
+    // before the long played one; what jumping the queue means is that it *starts* at once.
+    let mut started_ahead: Option<usize> = None;
     loop {
         let row = lib.row("zz-played").unwrap();
+        if started_ahead.is_none() && row.status != Status::Queued {
+            let left = lib.rows().iter().filter(|r| r.id != "zz-played" && r.status != Status::Queued).count();
+            started_ahead = Some(left);
+        }
         if row.status == Status::Ready {
             break;
         }
@@ -108,8 +116,8 @@ fn the_played_song_jumps_the_queue_and_has_frames_before_its_analysis_ends() {
         assert!(t0.elapsed() < Duration::from_secs(120), "not analysed");
         std::thread::sleep(Duration::from_millis(5));
     }
-    let ready_before = lib.rows().iter().filter(|r| r.id != "zz-played" && r.status == Status::Ready).count();
-    assert!(ready_before <= 2, "{ready_before} songs queued ahead finished first: the played song did not jump the queue");
+    let ahead = started_ahead.unwrap();
+    assert!(ahead <= 2, "{ahead} queued songs had started or finished before the played one started: it did not jump the queue");
     assert!(saw_growing, "no frames were served while the played song was analysed");
 }
 
