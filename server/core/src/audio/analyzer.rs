@@ -111,6 +111,10 @@ impl AnalyzerConfig {
         if !(ws.is_finite() && (0.0..=3600.0).contains(&ws) && wf.is_finite() && wf > 0.0 && wg.is_finite() && wg > 0.0 && wg <= 1e9) {
             return Err(Error::bad_input("onset.whiten_*", format!("whiten_s {ws}, whiten_floor {wf}, whiten_gain {wg}: need 0 <= whiten_s <= 3600, whiten_floor > 0, 0 < whiten_gain <= 1e9")));
         }
+        let (bh, bw) = (self.onset.bass_hz, self.beat.bass_weight);
+        if !(bh.is_finite() && (0.0..=2000.0).contains(&bh) && bw.is_finite() && (0.0..=100.0).contains(&bw) && self.beat.white_weight.is_finite() && (0.0..=100.0).contains(&self.beat.white_weight)) {
+            return Err(Error::bad_input("onset.bass_hz / beat.bass_weight / beat.white_weight", format!("bass_hz {bh}, bass_weight {bw}, white_weight {}: need 0 <= bass_hz <= 2000, 0 <= the weights <= 100", self.beat.white_weight)));
+        }
         let t = &self.tempo;
         if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0 && (0.0..=10.0).contains(&t.switch_margin) && (0.0..=1.0).contains(&t.double_hold)) {
             return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300, memory_s > 0, 0 <= switch_margin <= 10, 0 <= double_hold <= 1"));
@@ -466,7 +470,8 @@ impl Analyzer {
             self.acc.onsets.push(o.time);
         }
         self.acc.onset_strength = self.acc.onset_strength.max(step.above);
-        self.tempo.push(step.flux);
+        let oss = step.flux + self.cfg.beat.white_weight * step.white;
+        self.tempo.push(oss);
         self.downbeat.hop(self.onset.log_spectrum());
         if self.harmony.hop() {
             let (older, newer) = Self::recent(&self.ring, self.total, self.harmony.window());
@@ -474,7 +479,8 @@ impl Analyzer {
         }
         let undoubled = self.tempo.undoubled_bpm.filter(|_| self.lock_bpm.is_none());
         let bpm = self.followed_bpm();
-        if let Some(bt) = self.beat.step(step.flux, now, bpm) {
+        let phase_oss = oss + self.cfg.beat.bass_weight * step.bass;
+        if let Some(bt) = self.beat.step(phase_oss, now, bpm) {
             let p0 = undoubled.map(|b| 60.0 / b as f64);
             let v = self.harmony.judge(bt, p0);
             self.halved = v.halve;

@@ -56,11 +56,23 @@ pub struct BeatConfig {
     /// the default 5.8 ms hop, six or more refreshes per beat up to 200 BPM; 4 gave the same
     /// scores on the ten songs, at the 5.8 ms and at the 11.6 ms hop).
     pub anchor_every_hops: u32,
+    /// Weight of the bass band's flux ([`super::onset::FluxStep::bass`]) added to the
+    /// broadband flux in the phase profile (the tempo reads the broadband flux alone). 0 =
+    /// broadband only.
+    pub bass_weight: f32,
+    /// Weight of the whitened flux ([`super::onset::FluxStep::white`]) added to the
+    /// broadband flux that the tempo and the phase profile read: soft attacks (a choir, bowed
+    /// strings) barely move the plain flux. 0 = plain flux only.
+    pub white_weight: f32,
+    /// The phase profile names an anchor only where its best candidate scores this many
+    /// times the mean over the period (below, the grid free-runs from its last beat, and
+    /// before a first anchor there are no beats).
+    pub anchor_contrast: f32,
 }
 
 impl Default for BeatConfig {
     fn default() -> Self {
-        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1, anchor_every_hops: 8 }
+        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1, anchor_every_hops: 8, bass_weight: 0.0, white_weight: 0.0, anchor_contrast: 1.15 }
     }
 }
 
@@ -259,7 +271,7 @@ impl BeatTracker {
             }
         }
         mean /= cands as f64;
-        if !(best > 1e-6 && best > 1.5 * mean) {
+        if !(best > 1e-6 && best > self.cfg.anchor_contrast as f64 * mean) {
             return None;
         }
         // Sub-hop refinement of the anchor by a parabola through the neighbours.

@@ -49,13 +49,17 @@ pub struct OnsetConfig {
     pub whiten_s: f32,
     pub whiten_floor: f32,
     pub whiten_gain: f32,
+    /// Upper edge (Hz) of the bass band whose flux [`FluxStep::bass`] reports beside the
+    /// broadband flux: the voting bins from `lo_hz` up to this (kick drums and bass notes,
+    /// which mark the beat where hi-hats and strums fill every off-beat as strongly).
+    pub bass_hz: f32,
 }
 
 impl Default for OnsetConfig {
     fn default() -> Self {
         OnsetConfig {
             log_gain: 1000.0,
-            threshold_ratio: 2.0,
+            threshold_ratio: 1.2,
             threshold_floor: 0.05,
             median_window_s: 0.3,
             average_ratio: 1.0,
@@ -66,6 +70,7 @@ impl Default for OnsetConfig {
             whiten_s: 3.0,
             whiten_floor: 1e-4,
             whiten_gain: 10.0,
+            bass_hz: 200.0,
         }
     }
 }
@@ -103,6 +108,12 @@ pub struct FluxStep {
     pub above: f32,
     /// An onset confirmed at this hop (its peak was the previous hop).
     pub onset: Option<Onset>,
+    /// The peak picker's flux before its threshold (the whitened flux; `flux` when whitening
+    /// is off): soft attacks rise in it as far as loud ones.
+    pub white: f32,
+    /// The flux of the bass band alone ([`OnsetConfig::bass_hz`]), on the same scale as
+    /// `flux` (a mean over its bins).
+    pub bass: f32,
 }
 
 /// Spectral flux of one log-compressed spectrum: the mean rectified rise of `ln(1 + gain·x)`
@@ -122,6 +133,16 @@ struct LogFlux {
 impl LogFlux {
     fn new(bins: usize, gain: f32) -> Self {
         LogFlux { gain, prev: [vec![0.0; bins], vec![0.0; bins]], newest: 0, cur: vec![0.0; bins], rise: vec![0.0; bins] }
+    }
+
+    /// The mean rise of the first `bins` bins at the last step.
+    fn band_mean(&self, bins: usize) -> f32 {
+        let n = bins.min(self.rise.len());
+        if n == 0 {
+            return 0.0;
+        }
+        let m = self.rise[..n].iter().sum::<f32>() / n as f32;
+        if m.is_finite() { m } else { 0.0 }
     }
 
     /// The log spectrum of the last step (zeros before the first).
@@ -214,6 +235,8 @@ pub struct OnsetDetector {
     /// The voting bins `lo_bin..hi_bin` (each is one value of the log spectrum).
     lo_bin: usize,
     hi_bin: usize,
+    /// Voting bins in the bass band (from `lo_bin`).
+    bass_bins: usize,
     /// The flux of the plain log spectrum (the trackers' onset strength).
     accent: LogFlux,
     /// The whitened flux the peak picker reads, when `whiten_s` > 0.
@@ -260,6 +283,7 @@ impl OnsetDetector {
             }),
             lo_bin: lo,
             hi_bin: hi,
+            bass_bins: ((cfg.bass_hz / bin_hz).floor() as usize + 1).saturating_sub(lo).min(bins),
             recent: vec![0.0; med_len],
             recent_pos: 0,
             sorted: vec![0.0; med_len],
@@ -361,7 +385,7 @@ impl OnsetDetector {
         self.flux_hist[4] = pick;
         self.thr_prev = thr;
         self.hops += 1;
-        FluxStep { flux, above: (pick - thr).max(0.0), onset }
+        FluxStep { flux, above: (pick - thr).max(0.0), onset, white: pick, bass: self.accent.band_mean(self.bass_bins) }
     }
 }
 

@@ -50,6 +50,10 @@ pub struct TempoConfig {
     /// Once doubled, the tempo stays doubled while the half-beat ratio is at least
     /// `double_ratio - double_hold` (hysteresis).
     pub double_hold: f32,
+    /// The octave check doubles a tempo only where the double is at most this (BPM): above
+    /// it a listener taps the slower level even when the off-beats are as strong (16th-note
+    /// grooves around 90-100 BPM, MMA's funk and hip-hop).
+    pub double_max_bpm: f32,
 }
 
 impl Default for TempoConfig {
@@ -66,6 +70,7 @@ impl Default for TempoConfig {
             min_confidence: 0.1,
             switch_margin: 0.1,
             double_hold: 0.1,
+            double_max_bpm: 300.0,
         }
     }
 }
@@ -340,7 +345,7 @@ impl TempoEstimator {
         // doubled before: the tempo reported last is twice this one (doubled by the check, or
         // found there directly)
         let was_doubled = self.bpm.is_some_and(|b| (b as f64 / (2.0 * fine)).ln().abs() <= same);
-        if 2.0 * bpm <= hi {
+        if 2.0 * bpm <= hi && 2.0 * bpm <= self.cfg.double_max_bpm as f64 {
             let lag = self.lag_of(bpm);
             let on = self.peak_comb(lag, 0.0);
             let off = self.peak_comb(lag, -0.5);
