@@ -116,8 +116,8 @@ impl AnalyzerConfig {
             return Err(Error::bad_input("onset.bass_hz / beat.bass_weight / beat.white_weight", format!("bass_hz {bh}, bass_weight {bw}, white_weight {}: need 0 <= bass_hz <= 2000, 0 <= the weights <= 100", self.beat.white_weight)));
         }
         let t = &self.tempo;
-        if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0 && (0.0..=10.0).contains(&t.switch_margin) && (0.0..=1.0).contains(&t.double_hold)) {
-            return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300, memory_s > 0, 0 <= switch_margin <= 10, 0 <= double_hold <= 1"));
+        if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0 && t.mean_s.is_finite() && t.mean_s > 0.0 && (0.0..=10.0).contains(&t.switch_margin) && (0.0..=1.0).contains(&t.double_hold)) {
+            return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300, memory_s > 0, mean_s > 0, 0 <= switch_margin <= 10, 0 <= double_hold <= 1"));
         }
         let h = &self.harmony;
         let ratio_ok = |x: f32| x.is_finite() && x >= 1.0;

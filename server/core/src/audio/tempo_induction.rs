@@ -54,6 +54,8 @@ pub struct TempoConfig {
     /// it a listener taps the slower level even when the off-beats are as strong (16th-note
     /// grooves around 90-100 BPM, MMA's funk and hip-hop).
     pub double_max_bpm: f32,
+    /// Time constant (s) of the running mean taken off the flux before the autocorrelation.
+    pub mean_s: f32,
 }
 
 impl Default for TempoConfig {
@@ -71,6 +73,7 @@ impl Default for TempoConfig {
             switch_margin: 0.1,
             double_hold: 0.1,
             double_max_bpm: 300.0,
+            mean_s: 0.25,
         }
     }
 }
@@ -143,7 +146,7 @@ impl TempoEstimator {
             smooth: vec![0.0; max_lag + 1 + 2],
             beta: (-1.0 / (cfg.memory_s as f64 * rate)).exp(),
             mean: 0.0,
-            mean_k: 1.0 - (-1.0 / (2.0 * rate)).exp(),
+            mean_k: 1.0 - (-1.0 / (cfg.mean_s.max(1e-3) as f64 * rate)).exp(),
             n: 0,
             since_update: 0,
             update_every: ((cfg.update_s as f64 * rate).round() as u64).max(1),
