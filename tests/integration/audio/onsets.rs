@@ -107,7 +107,10 @@ fn soft_notes_between_loud_clicks(sr: u32, amp: f32) -> (raybeat_core::audio::De
         let start = (t * sr as f64).round() as usize;
         for (j, x) in audio.interleaved[start..].iter_mut().take((0.5 * sr as f64) as usize).enumerate() {
             let s = j as f64 / sr as f64;
-            let env = (s / 0.005).min(1.0) * (-s / 0.12).exp();
+            // 5 ms attack, 0.12 s decay, and a 20 ms fade before the note is cut at 0.5 s: a
+            // tone cut off mid-wave is a click (1.5% of the note's level at the cut), which a
+            // detector rightly reports.
+            let env = (s / 0.005).min(1.0) * (-s / 0.12).exp() * ((0.5 - s) / 0.02).clamp(0.0, 1.0);
             let tone: f64 = (1..=5).map(|h| (std::f64::consts::TAU * f0 * h as f64 * s).sin() / h as f64).sum();
             *x += amp * (env * tone) as f32;
         }
@@ -118,9 +121,11 @@ fn soft_notes_between_loud_clicks(sr: u32, amp: f32) -> (raybeat_core::audio::De
     (audio, notes, truth)
 }
 
-/// Whitening (`onset.whiten_s`) lets notes 34-38 dB below the clicks rise as far as the
+/// Whitening (`onset.whiten_s`) lets notes 34-44 dB below the clicks rise as far as the
 /// clicks do in their own bins; the plain log flux loses them in the mean over all bins.
-/// Louder notes are found either way, with no false onsets.
+/// Louder notes are found either way, with no false onsets. (With the fixed threshold floor
+/// of 0.05 the plain flux lost the notes from 38 dB down; since the floor follows the flux's
+/// own level, tuning round 3, it keeps them to 38 dB and loses them at 44.)
 #[test]
 fn whitening_finds_soft_notes_between_loud_clicks() {
     let run = |amp: f32, whiten_s: f32| {
@@ -129,9 +134,13 @@ fn whitening_finds_soft_notes_between_loud_clicks() {
         cfg.onset.whiten_s = whiten_s;
         let s = run_analyzer(&audio, &cfg, &mut |_| {}).unwrap();
         let found = notes.iter().filter(|t| s.onsets.iter().any(|o| (o - *t).abs() < 0.025)).count();
+        let extra: Vec<f64> = s.onsets.iter().copied().filter(|o| !truth.iter().any(|t| (o - t).abs() < 0.05)).collect();
+        if !extra.is_empty() {
+            println!("notes at {amp}, whiten_s {whiten_s}: onsets with no click or note within 50 ms: {extra:.3?}");
+        }
         (found, notes.len(), onset_f(&truth, &s.onsets).precision)
     };
-    for amp in [0.1f32, 0.03, 0.01, 0.006] {
+    for amp in [0.1f32, 0.03, 0.01, 0.006, 0.003] {
         let (white, plain) = (run(amp, 3.0), run(amp, 0.0));
         println!("notes at {amp} (clicks 0.5): whitened finds {} of {} (precision {:.3}), plain {} (precision {:.3})", white.0, white.1, white.2, plain.0, plain.2);
         assert_eq!(white.2, 1.0, "whitened: false onsets at {amp}");
@@ -141,8 +150,8 @@ fn whitening_finds_soft_notes_between_loud_clicks() {
         } else {
             assert!(share >= 0.6, "whitened, notes at {amp}: {share}");
         }
-        if amp == 0.006 {
-            assert!(plain.0 * 4 < white.0, "plain finds {} of the notes at {amp}, whitened {}", plain.0, white.0);
+        if amp == 0.003 {
+            assert!(plain.0 * 2 < white.0, "plain finds {} of the notes at {amp}, whitened {}", plain.0, white.0);
         }
     }
 }

@@ -27,8 +27,15 @@ async fn server(scene: &'static str, rx: watch::Receiver<Clock>) -> String {
     format!("ws://{addr}/ws")
 }
 
+/// The next data message: pings and pongs are the socket's keep-alive (the server pings a
+/// client while a slow build or frame keeps it quiet), which a client answers and skips.
 async fn next(ws: &mut (impl StreamExt<Item = Result<Message, tokio_tungstenite::tungstenite::Error>> + Unpin)) -> Message {
-    tokio::time::timeout(std::time::Duration::from_secs(300), ws.next()).await.expect("message in time").expect("open").expect("ok")
+    loop {
+        let m = tokio::time::timeout(std::time::Duration::from_secs(300), ws.next()).await.expect("message in time").expect("open").expect("ok");
+        if !matches!(m, Message::Ping(_) | Message::Pong(_)) {
+            return m;
+        }
+    }
 }
 
 #[tokio::test]

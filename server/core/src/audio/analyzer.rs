@@ -115,6 +115,10 @@ impl AnalyzerConfig {
         if !(bh.is_finite() && (0.0..=2000.0).contains(&bh) && bw.is_finite() && (0.0..=100.0).contains(&bw) && self.beat.white_weight.is_finite() && (0.0..=100.0).contains(&self.beat.white_weight)) {
             return Err(Error::bad_input("onset.bass_hz / beat.bass_weight / beat.white_weight", format!("bass_hz {bh}, bass_weight {bw}, white_weight {}: need 0 <= bass_hz <= 2000, 0 <= the weights <= 100", self.beat.white_weight)));
         }
+        let (fr, fs) = (self.onset.floor_mean_ratio, self.onset.floor_mean_s);
+        if !(fr.is_finite() && (0.0..=100.0).contains(&fr) && fs.is_finite() && fs > 0.0) {
+            return Err(Error::bad_input("onset.floor_mean_*", format!("floor_mean_ratio {fr}, floor_mean_s {fs}: need 0 <= floor_mean_ratio <= 100, floor_mean_s > 0")));
+        }
         let t = &self.tempo;
         if !(t.min_bpm >= 30.0 && t.max_bpm <= 300.0 && t.min_bpm < t.max_bpm && t.memory_s > 0.0 && t.mean_s.is_finite() && t.mean_s > 0.0 && (0.0..=10.0).contains(&t.switch_margin) && (0.0..=1.0).contains(&t.double_hold)) {
             return Err(Error::bad_input("tempo", "needs 30 <= min_bpm < max_bpm <= 300, memory_s > 0, mean_s > 0, 0 <= switch_margin <= 10, 0 <= double_hold <= 1"));

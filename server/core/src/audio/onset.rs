@@ -53,6 +53,12 @@ pub struct OnsetConfig {
     /// broadband flux: the voting bins from `lo_hz` up to this (kick drums and bass notes,
     /// which mark the beat where hi-hats and strums fill every off-beat as strongly).
     pub bass_hz: f32,
+    /// The threshold's floor also grows with the flux's long-run level: `threshold_floor +
+    /// floor_mean_ratio * mean(picking flux over about floor_mean_s)`. A fixed floor that
+    /// keeps noise out of a loud mix is above every soft attack of a quiet choir; a floor
+    /// that follows the music's own level is not. 0 = the fixed floor alone.
+    pub floor_mean_ratio: f32,
+    pub floor_mean_s: f32,
 }
 
 impl Default for OnsetConfig {
@@ -60,7 +66,7 @@ impl Default for OnsetConfig {
         OnsetConfig {
             log_gain: 1000.0,
             threshold_ratio: 1.2,
-            threshold_floor: 0.05,
+            threshold_floor: 0.015,
             median_window_s: 0.3,
             average_ratio: 1.0,
             min_interval_s: 0.05,
@@ -71,6 +77,8 @@ impl Default for OnsetConfig {
             whiten_floor: 1e-4,
             whiten_gain: 10.0,
             bass_hz: 200.0,
+            floor_mean_ratio: 0.3,
+            floor_mean_s: 5.0,
         }
     }
 }
@@ -253,6 +261,9 @@ pub struct OnsetDetector {
     /// Flux of the last hops, oldest first: [n-5, ..., n-1].
     flux_hist: [f32; 5],
     thr_prev: f32,
+    /// Running mean of the picking flux (for the floor), and its per-hop factor.
+    long_mean: f32,
+    long_k: f32,
     hops: u64,
     last_onset: f64,
     time_offset_s: f64,
@@ -291,6 +302,8 @@ impl OnsetDetector {
             short_pos: 0,
             flux_hist: [0.0; 5],
             thr_prev: f32::INFINITY,
+            long_mean: 0.0,
+            long_k: 1.0 - (-(hop as f32) / (sample_rate as f32 * cfg.floor_mean_s.max(1e-3))).exp(),
             hops: 0,
             last_onset: f64::NEG_INFINITY,
             // Where a click's flux peak falls relative to the end of the analysis window,
@@ -367,7 +380,9 @@ impl OnsetDetector {
         let avg = self.short.iter().sum::<f32>() / self.short.len() as f32;
         self.short[self.short_pos] = pick;
         self.short_pos = (self.short_pos + 1) % self.short.len();
-        let thr = self.cfg.threshold_floor + (self.cfg.threshold_ratio * *median).max(self.cfg.average_ratio * avg);
+        self.long_mean += (pick - self.long_mean) * self.long_k;
+        let floor = self.cfg.threshold_floor + self.cfg.floor_mean_ratio * self.long_mean;
+        let thr = floor + (self.cfg.threshold_ratio * *median).max(self.cfg.average_ratio * avg);
 
         // The previous hop is a peak if it rose above its neighbours and its threshold.
         let f1 = self.flux_hist[4];
