@@ -3,21 +3,46 @@
 
 // Soft shadow towards a directional light: penumbra from the smallest d/t ratio along the
 // shadow ray (k = softness, larger = harder), with the triangulated estimate that avoids
-// banding. Steps are relaxed like the primary march.
+// banding. Steps are scaled like the primary march, clamped to [0.01, cost.w] (the upper
+// clamp keeps penumbra samples close enough together), at most cost.x of them, and
+// over-relaxed by relax.y with the primary march's check: a step longer than the plain one
+// stands only where the free balls of its two ends overlap, else it is undone at omega 1.
 fn soft_shadow(ro: vec3<f32>, rd: vec3<f32>, tmin: f32, tmax: f32, k: f32) -> f32 {
+    let scale = globals.march.w;
+    let max_step = max(globals.cost.w, 0.01);
+    let steps = u32(globals.cost.x);
+    let omega_max = max(globals.relax.y, 1.0);
+    var omega = omega_max;
     var res = 1.0;
     var t = tmin;
     var prev_d = 1e10;
-    for (var i = 0u; i < 48u; i = i + 1u) {
+    var t_prev = tmin;
+    var step_prev = 0.0;
+    var relaxed = false;
+    for (var i = 0u; i < steps; i = i + 1u) {
         let d = map(ro + rd * t);
+        if (relaxed && step_prev > (prev_d + d) * scale) {
+            // The over-relaxed step left a gap the two free balls do not cover: undo it.
+            omega = 1.0;
+            relaxed = false;
+            step_prev = clamp(prev_d * scale, 0.01, max_step);
+            t = t_prev + step_prev;
+            continue;
+        }
         if (d < 1e-4) {
             return 0.0;
         }
         let y = d * d / (2.0 * prev_d);
         let e = sqrt(max(d * d - y * y, 0.0));
         res = min(res, k * e / max(t - y, 1e-4));
+        let plain = clamp(d * scale, 0.01, max_step);
+        let step = clamp(omega * d * scale, 0.01, max_step);
+        relaxed = step > plain;
+        omega = min(omega + OMEGA_RECOVERY, omega_max);
         prev_d = d;
-        t = t + clamp(d * globals.march.w, 0.01, 0.5);
+        t_prev = t;
+        step_prev = step;
+        t = t + step;
         if (t > tmax) {
             break;
         }
@@ -25,15 +50,19 @@ fn soft_shadow(ro: vec3<f32>, rd: vec3<f32>, tmin: f32, tmax: f32, k: f32) -> f3
     return clamp(res, 0.0, 1.0);
 }
 
-// Ambient occlusion from 5 samples along the normal (0 fully occluded, 1 open).
+// Ambient occlusion from cost.y samples along the normal (0 fully occluded, 1 open). The
+// original estimate has 5 taps at h = 0.1, 0.18, .., 0.42 with weights 0.7^(i-1); fewer taps
+// spread over the same distances, with weights scaled by 5/taps, estimate the same integral
+// (5 taps give exactly the original).
 fn ambient_occlusion(p: vec3<f32>, n: vec3<f32>) -> f32 {
+    let taps = max(u32(globals.cost.y), 1u);
+    let spread = 5.0 / f32(taps);
     var occ = 0.0;
-    var w = 1.0;
-    for (var i = 1u; i <= 5u; i = i + 1u) {
-        let h = 0.02 + 0.08 * f32(i);
+    for (var i = 1u; i <= taps; i = i + 1u) {
+        let x = f32(i) * spread;
+        let h = 0.02 + 0.08 * x;
         let d = map(p + n * h);
-        occ = occ + (h - d) * w;
-        w = w * 0.7;
+        occ = occ + (h - d) * pow(0.7, x - 1.0) * spread;
     }
     return clamp(1.0 - 2.5 * occ, 0.0, 1.0);
 }
@@ -66,9 +95,9 @@ fn light_term(p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material, light: vec4
 }
 
 // Direct lighting of one surface point (no reflections).
-fn shade_point(p: vec3<f32>, n: vec3<f32>, rd: vec3<f32>, m: Material, shadows: bool) -> vec3<f32> {
+fn shade_point(p: vec3<f32>, n: vec3<f32>, rd: vec3<f32>, m: Material, shadows: bool, with_ao: bool) -> vec3<f32> {
     var ao = 1.0;
-    if (globals.shading.z > 0.5) {
+    if (with_ao && globals.shading.z > 0.5) {
         let saved = g_category;
         g_category = STAT_AO;
         ao = ambient_occlusion(p, n);
@@ -113,7 +142,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     let max_steps = u32(globals.march.x);
     let max_dist = globals.march.z;
     g_category = STAT_PRIMARY;
-    let h = march_ray(ray.origin, ray.dir, t_start, max_steps, max_dist, 0.0);
+    let h = march_ray(ray.origin, ray.dir, t_start, max_steps, max_dist, 0.0, globals.march.y);
     if (!h.hit) {
         // Glow from near misses: strongest where the ray passed within a few pixels, zero
         // beyond glow.w footprints (compact support, so the cone prepass can cover it).
@@ -121,7 +150,9 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
         let g = x * x;
         return vec4<f32>(background(ray.dir) + globals.glow.rgb * g, -1.0);
     }
-    g_counts[STAT_HITS] += 1u;
+    if (g_count_rays) {
+        g_counts[STAT_HITS] += 1u;
+    }
     var p = ray.origin + ray.dir * h.t;
     let fp = footprint(h.t);
     g_category = STAT_NORMAL;
@@ -129,7 +160,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     // The marcher stops on the threshold surface, h.d from the surface: step onto it.
     p = p - n * h.d;
     var m = graded_material(p, n, fp);
-    var col = apply_fog(shade_point(p, n, ray.dir, m, true), h.t);
+    var col = apply_fog(shade_point(p, n, ray.dir, m, true, true), h.t);
 
     // Reflections: each bounce is blended in by the reflectivity of the surface it left.
     var weight = m.reflectivity;
@@ -138,14 +169,20 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     let bounces = u32(globals.shading.x);
     var acc = col;
     var throughput = 1.0;
+    // A bounce is traced only off a surface that reflects more than globals.reflect.x, with
+    // a cap of reflect.y steps and a hit threshold reflect.z times the primary one (its
+    // colour is blended in at the reflectivity, so its error shows that much less).
+    let refl_steps = max(u32(globals.reflect.y), 1u);
+    let refl_eps = globals.march.y * max(globals.reflect.z, 1.0);
     for (var b = 0u; b < bounces; b = b + 1u) {
-        if (weight <= 0.01) {
+        if (weight <= max(globals.reflect.x, 0.01)) {
             break;
         }
         g_category = STAT_REFLECTION;
         rd = reflect(rd, n);
-        let start = p + n * (2.0 * globals.march.y * fp + 1e-3);
-        let rh = march_ray(start, rd, 0.0, max_steps / 2u, max_dist, travelled);
+        // Start clear of the reflection's own threshold (twice it), so it cannot hit where it starts.
+        let start = p + n * (2.0 * refl_eps * fp + 1e-3);
+        let rh = march_ray(start, rd, 0.0, refl_steps, max_dist, travelled, refl_eps);
         var rc: vec3<f32>;
         if (rh.hit) {
             p = start + rd * rh.t;
@@ -154,7 +191,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
             n = calc_normal(p, 0.5 * rfp);
             p = p - n * rh.d;
             let rm = graded_material(p, n, rfp);
-            rc = apply_fog(shade_point(p, n, rd, rm, false), travelled);
+            rc = apply_fog(shade_point(p, n, rd, rm, false, globals.cost.z > 0.5), travelled);
             acc = mix(acc, rc, throughput * weight);
             throughput = throughput * weight;
             weight = rm.reflectivity;

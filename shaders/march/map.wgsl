@@ -17,6 +17,10 @@ var<private> g_counts: array<u32, 8>;
 
 var<private> g_category: u32 = 1u;
 
+// False while the anti-aliasing pass traces a pixel's extra samples: their evaluations count
+// in their categories, but rays out of steps and hits stay one per pixel.
+var<private> g_count_rays: bool = true;
+
 fn map(p: vec3<f32>) -> f32 {
     g_counts[g_category] += 1u;
     return scene_sdf(p);

@@ -21,10 +21,11 @@ const HIT_TOL_PX: f32 = 0.1;
 const REFINE_STEPS: u32 = 6u;
 // Refinement ends early once |g| is below this many footprints at a point inside a bracket.
 const CONVERGED_PX: f32 = 1e-5;
-// Over-relaxed steps (omega * g), checked: if the free balls of two samples do not overlap
-// the step is undone and omega drops to 1, then recovers by OMEGA_RECOVERY per step (a ray
-// that once passed close to an edge still over-relaxes later, e.g. skimming a far floor).
-const OVER_RELAX: f32 = 1.6;
+// Over-relaxed steps (omega * g, omega = globals.relax.x, 1 = plain steps), checked: if the
+// free balls of two samples do not overlap the step is undone and omega drops to 1, then
+// recovers by OMEGA_RECOVERY per step (a ray that once passed close to an edge still
+// over-relaxes later, e.g. skimming a far floor). Shadow rays and the cone use the same rule
+// with their own omega (relax.y, relax.z).
 const OMEGA_RECOVERY: f32 = 0.05;
 // A ray may take this many times max steps in all, counting samples far from surfaces.
 const FAR_STEPS_FACTOR: u32 = 2u;
@@ -44,8 +45,9 @@ fn threshold_gap(d: f32, t: f32, eps_px: f32) -> f32 {
 
 // `path0` is the length of the path before `ro` (0 for a primary ray; for a reflection the
 // distance the primary ray travelled), so the threshold follows the pixel's footprint.
-fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dist: f32, path0: f32) -> Hit {
-    let eps_px = globals.march.y;
+// `eps_px` is the hit threshold in pixel footprints (globals.march.y for primary rays;
+// reflections may use a coarser one, globals.reflect.z times that).
+fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dist: f32, path0: f32, eps_px: f32) -> Hit {
     // g has Lipschitz constant L + eps * pixel angle along the ray, so a step of
     // g / (L + eps * pixel angle) never crosses g = 0.
     let step_scale = globals.march.w / (1.0 + eps_px * globals.cam_up.w * globals.march.w);
@@ -58,7 +60,8 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
     var t_prev = t_start;
     var g_prev = 1e9;
     var step_prev = 0.0;
-    var omega = OVER_RELAX;
+    let omega_max = max(globals.relax.x, 1.0);
+    var omega = omega_max;
     // The step cap counts only samples near a surface, where the threshold marcher's steps
     // shrink: g below the glow reach (at least 1 footprint), i.e. d within the cone's reach
     // (hit + glow footprints). Along every ray, the segment the cone prepass skips keeps d
@@ -204,7 +207,7 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
         t_prev = t;
         g_prev = g;
         step_prev = omega * g * step_scale;
-        omega = min(omega + OMEGA_RECOVERY, OVER_RELAX);
+        omega = min(omega + OMEGA_RECOVERY, omega_max);
         t = t + step_prev;
     }
     h.t = min(t, max_dist);
@@ -223,7 +226,7 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
     }
     if ((near >= max_steps || i >= all_steps) && t <= max_dist) {
         // Out of steps (grazing rays): count primary rays; call it a hit only when close.
-        if (path0 == 0.0) {
+        if (path0 == 0.0 && g_count_rays) {
             g_counts[STAT_EXHAUSTED] += 1u;
         }
         let d = map(ro + rd * t);

@@ -38,19 +38,48 @@ fn cone_main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invoc
         let max_dist = globals.march.z;
         let step_scale = globals.march.w;
         let stop = globals.cone.w;
+        // Over-relaxed by relax.z with the same check as the rays: the ball at t empties
+        // [t - a, t + a] for the whole tile, so a step of omega * a stands only where that
+        // reaches back to the end of the previous ball, t_prev + a_prev; otherwise the plain
+        // step is taken from t_prev. The last step before the far plane is never relaxed.
+        let omega_max = max(globals.relax.z, 1.0);
+        var omega = omega_max;
         var t = 0.0;
+        var t_prev = 0.0;
+        var a_prev = 0.0;
+        var relaxed = false;
         for (var i = 0u; i < u32(globals.cone.z); i = i + 1u) {
             let r = t * s;
             g_detail = footprint(t);
             let d = map(ray.origin + ray.dir * t) * step_scale;
+            let a = (d - r) / (1.0 + s);
+            if (relaxed && t - a > t_prev + a_prev) {
+                omega = 1.0;
+                relaxed = false;
+                t = t_prev + a_prev;
+                continue;
+            }
+            relaxed = false;   // [0, t + a] is verified
             if (d < stop * r + 1e-4) {
                 break;
             }
-            t = t + (d - r) / (1.0 + s);
+            var step = omega * a;
+            if (t + step > max_dist) {
+                step = a;
+            }
+            relaxed = step > a;
+            omega = min(omega + OMEGA_RECOVERY, omega_max);
+            t_prev = t;
+            a_prev = a;
+            t = t + step;
             if (t > max_dist) {
                 t = max_dist;
                 break;
             }
+        }
+        if (relaxed) {
+            // Out of steps right after an unverified step: fall back to the verified end.
+            t = t_prev + a_prev;
         }
         cone_out[gid.y * tiles_x + gid.x] = max(t, 0.0);
     }

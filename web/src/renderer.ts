@@ -1,6 +1,6 @@
 // The page's WebGPU renderer. It composes every pass from shaders/manifest.json, the same
 // list the Rust renderer (server/render/src/shaders.rs) reads, so both run identical WGSL:
-// cone prepass -> march (HDR rgba16float) -> bloom down/up chain -> tone map (rgba8) ->
+// cone prepass -> march (HDR rgba16float) -> aa (adaptive supersampling) -> bloom down/up chain -> tone map (rgba8) ->
 // copy to the canvas. The uniform block arrives packed by the server with every frame
 // (`frame message .globals`, packed by render::uniforms::Globals); the page only fills in
 // what depends on its canvas size, at the offsets generated from the Rust layout
@@ -119,6 +119,7 @@ interface Targets {
   height: number;
   cone: GPUBuffer;
   hdr: GPUTexture;
+  hdrAa: GPUTexture;
   down: GPUTexture[];
   up: GPUTexture[];
   ldr: GPUTexture;
@@ -182,7 +183,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
   let targets: Targets | undefined;
   const ensureTargets = (width: number, height: number): Targets => {
     if (targets && targets.width === width && targets.height === height) return targets;
-    if (targets) [targets.hdr, targets.ldr, ...targets.down, ...targets.up].forEach((t) => t.destroy());
+    if (targets) [targets.hdr, targets.hdrAa, targets.ldr, ...targets.down, ...targets.up].forEach((t) => t.destroy());
     const down: GPUTexture[] = [];
     let w = ceilDiv(width, 2);
     let h = ceilDiv(height, 2);
@@ -198,6 +199,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
       // Sized for the smallest tile (1 px), so any Globals.cone.x fits.
       cone: device.createBuffer({ size: 4 * width * height, usage: GPUBufferUsage.STORAGE }),
       hdr: tex(width, height, 'rgba16float'),
+      hdrAa: tex(width, height, 'rgba16float'),
       down,
       up,
       ldr: tex(width, height, 'rgba8unorm', GPUTextureUsage.COPY_SRC),
@@ -211,6 +213,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     stats: { buffer: stats },
     cone: { buffer: t.cone },
     hdr: { textures: [t.hdr] },
+    hdr_aa: { textures: [t.hdrAa] },
     bloom_down: { textures: t.down },
     bloom_up: { textures: t.up },
     ldr: { textures: [t.ldr] },

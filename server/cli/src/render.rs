@@ -58,6 +58,14 @@ pub struct RenderArgs {
     /// Disable the cone prepass.
     #[arg(long)]
     pub no_cone: bool,
+    /// Quality level: default, fast, aa, fast-aa (`raybeat bench render --quality` measures
+    /// each against a converged reference).
+    #[arg(long, default_value = "default")]
+    pub quality: String,
+    /// Anti-aliasing samples of pixels whose neighbours differ (1 = off; default: the
+    /// level's).
+    #[arg(long)]
+    pub aa: Option<u32>,
     /// Render exactly this ParamFrame (JSON, already resolved by a rig, e.g. one the server
     /// sent to the page) instead of analysing a song; its `scene` wins over --scene.
     #[arg(long, conflicts_with_all = ["song", "demo", "params"])]
@@ -108,12 +116,23 @@ fn render_given_frame(path: &Path, args: &RenderArgs) -> anyhow::Result<()> {
     let Output::Png(out) = classify(out)? else {
         return Err(Error::bad_input("--out", "--frame renders one PNG").into());
     };
-    let opts = RenderOptions { cone: !args.no_cone, ..Default::default() };
+    let opts = render_options(args)?;
     let (device, queue) = gpu::headless_device()?;
     let img = Renderer::new(device, queue).render(&def.name, &frame, w, h, &opts)?;
     png::write_png(&out, w, h, &img.rgba)?;
     eprintln!("wrote {} ({w}x{h}, scene {}, t = {:.3} s)", out.display(), def.name, frame.time);
     Ok(())
+}
+
+/// The options of `--quality`, `--aa` and `--no-cone`.
+pub fn render_options(args: &RenderArgs) -> Result<RenderOptions, Error> {
+    let names = || raybeat_render::LEVELS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ");
+    let level = RenderOptions::level(&args.quality).ok_or_else(|| Error::bad_input("--quality", format!("{:?}: one of {}", args.quality, names())))?;
+    let aa = args.aa.unwrap_or(level.aa);
+    if aa == 0 || aa > 64 {
+        return Err(Error::bad_input("--aa", "samples per pixel must be 1..=64"));
+    }
+    Ok(RenderOptions { cone: !args.no_cone, aa, ..level })
 }
 
 /// `--time`, checked; `default` when not given.
@@ -146,7 +165,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         video::check_ffmpeg()?;
     }
     let song = load_song(args.song.as_deref(), args.demo)?;
-    let opts = RenderOptions { cone: !args.no_cone, ..Default::default() };
+    let opts = render_options(&args)?;
     let (device, queue) = gpu::headless_device()?;
     let mut renderer = Renderer::new(device, queue);
     let frame_at = |t: f64| song.as_ref().map(|s| s.frame_at(t)).unwrap_or_else(|| ParamFrame::silent(t));

@@ -11,7 +11,7 @@ use raybeat_core::size::parse_size;
 use raybeat_core::ParamFrame;
 use raybeat_lab::render::looks::Looks;
 use raybeat_render::sheet::{compose, Tile};
-use raybeat_render::{gpu, png, RenderOptions, Renderer, MAX_SIZE};
+use raybeat_render::{gpu, png, Renderer, MAX_SIZE};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -28,7 +28,7 @@ pub fn run(out: &Path, args: &RenderArgs) -> anyhow::Result<()> {
     let song = load_song(args.song.as_deref(), args.demo)?;
     let (device, queue) = gpu::headless_device()?;
     let mut renderer = Renderer::new(device, queue);
-    let opts = RenderOptions { cone: !args.no_cone, ..Default::default() };
+    let opts = super::render::render_options(args)?;
     let base = |t: f64| song.as_ref().map(|s| s.frame_at(t)).unwrap_or_else(|| ParamFrame::silent(t));
     let mut tiles = Vec::new();
     let mut failing = 0;

@@ -3,7 +3,7 @@
 //! * [`shaders`]: embedded WGSL and the manifest's composition order per pass
 //! * [`uniforms`]: the `Globals` block packed from a ParamFrame
 //! * [`gpu`]: adapter and device setup (kept apart from rendering)
-//! * [`Renderer`]: pipelines per scene, passes cone -> march -> bloom -> tonemap
+//! * [`Renderer`]: pipelines per scene, passes cone -> march -> aa -> bloom -> tonemap
 //! * [`png`]: PNG files; [`video`]: PNG sequences and ffmpeg export
 //! * [`sheet`]: contact sheets of labelled tiles ([`label`]: the 5x7 bitmap font)
 //!
@@ -20,6 +20,6 @@ mod stats;
 pub mod uniforms;
 pub mod video;
 
-pub use options::RenderOptions;
+pub use options::{RenderOptions, LEVELS};
 pub use renderer::{RenderOutput, Renderer, MAX_SIZE};
 pub use stats::EvalStats;

@@ -19,9 +19,40 @@ pub struct RenderOptions {
     pub relaxation: bool,
     /// Force a step scale (e.g. 0.25 for tiny-step reference renders); overrides relaxation.
     pub step_scale: Option<f32>,
+    /// Over-relaxation of primary and reflection rays (Keinert et al. 2014: a step of
+    /// omega * g stands only where the free balls of its two ends overlap; 1 = plain steps).
+    pub omega: f32,
+    /// Over-relaxation of soft-shadow rays (same check; 1 = plain steps).
+    pub shadow_omega: f32,
+    /// Over-relaxation of the cone prepass (the cone's own free-ball check; 1 = plain steps).
+    pub cone_omega: f32,
     pub reflections: Option<u32>,
+    /// No reflection ray off a surface whose reflectivity is at most this (0.01 at the least).
+    pub reflection_min: f32,
+    /// Step cap of reflection rays (default: half the primary cap).
+    pub reflection_steps: Option<u32>,
+    /// Hit threshold of reflection rays as a multiple of the primary one (>= 1).
+    pub reflection_hit_scale: f32,
     pub shadows: bool,
+    /// Step cap of a soft-shadow ray.
+    pub shadow_steps: u32,
+    /// Largest step of a soft-shadow ray in world units (bounds how far its penumbra
+    /// samples lie apart).
+    pub shadow_max_step: f32,
     pub ao: bool,
+    /// AO taps along the normal, spread over the same distances (5 = the original estimate).
+    pub ao_taps: u32,
+    /// AO also at the surfaces reflection rays hit (their shading is blended in by reflectivity).
+    pub reflection_ao: bool,
+    /// Adaptive supersampling: pixels whose neighbours differ get this many samples in all
+    /// (1 = off).
+    pub aa: u32,
+    /// Contrast in tone-mapped luminance (l / (1 + l)) to a neighbour that flags a pixel for
+    /// supersampling; negative flags every pixel (the converged reference).
+    pub aa_contrast: f32,
+    /// Relative jump of the primary hit distance to a neighbour (or hit against miss) that
+    /// flags a pixel.
+    pub aa_depth: f32,
     pub bloom: bool,
     /// Also read back the HDR buffer (rgba16float as f32; alpha = primary hit distance, -1 miss).
     pub read_hdr: bool,
@@ -41,12 +72,62 @@ impl Default for RenderOptions {
             max_dist: None,
             relaxation: true,
             step_scale: None,
+            omega: 1.6,
+            shadow_omega: 1.0,
+            cone_omega: 1.0,
             reflections: None,
+            reflection_min: 0.01,
+            reflection_steps: None,
+            reflection_hit_scale: 1.0,
             shadows: true,
+            shadow_steps: 48,
+            shadow_max_step: 0.5,
             ao: true,
+            ao_taps: 5,
+            reflection_ao: true,
+            aa: 1,
+            aa_contrast: 0.04,
+            aa_depth: 0.1,
             bloom: true,
             read_hdr: false,
             read_cone: false,
         }
+    }
+}
+
+/// The named quality levels `RenderOptions::level` knows, with what each is for.
+pub const LEVELS: &[(&str, &str)] = &[
+    ("default", "the defaults: over-relaxed primary and reflection rays, 48 plain shadow steps, 5 AO taps, no AA"),
+    ("fast", "every marched ray over-relaxed, fewer shadow steps and AO taps, no AO at reflection hits (issue 20's cheaper frame)"),
+    ("aa", "the defaults with adaptive supersampling: 4 samples where neighbours differ"),
+    ("fast-aa", "fast with adaptive supersampling: 4 samples where neighbours differ"),
+];
+
+impl RenderOptions {
+    /// The named quality level (see [`LEVELS`]), or None for an unknown name.
+    pub fn level(name: &str) -> Option<RenderOptions> {
+        let d = RenderOptions::default();
+        let fast = RenderOptions { shadow_omega: 1.6, cone_omega: 1.6, shadow_steps: 32, ao_taps: 3, reflection_ao: false, ..d.clone() };
+        match name {
+            "default" => Some(d),
+            "fast" => Some(fast),
+            "aa" => Some(RenderOptions { aa: 4, ..d }),
+            "fast-aa" => Some(RenderOptions { aa: 4, ..fast }),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_level_exists_and_default_is_the_default() {
+        for (name, _) in LEVELS {
+            assert!(RenderOptions::level(name).is_some(), "{name}");
+        }
+        assert_eq!(RenderOptions::level("default"), Some(RenderOptions::default()));
+        assert_eq!(RenderOptions::level("nope"), None);
     }
 }

@@ -29,7 +29,8 @@ pub struct RenderOutput {
     pub height: u32,
     /// Row-major RGBA8, sRGB encoded, `width * height * 4` bytes.
     pub rgba: Vec<u8>,
-    /// HDR buffer as f32 RGBA when `RenderOptions::read_hdr` (alpha = primary hit distance, -1 miss).
+    /// HDR buffer (after anti-aliasing) as f32 RGBA when `RenderOptions::read_hdr` (alpha =
+    /// the pixel-centre ray's primary hit distance, -1 miss).
     pub hdr: Option<Vec<[f32; 4]>>,
     /// Cone start distance per tile (row-major, ceil(W/K) per row) when
     /// `RenderOptions::read_cone` and the cone is on.
@@ -384,7 +385,8 @@ impl Renderer {
         }
         let m = shaders::manifest();
         let sampled = wgpu::TextureUsages::TEXTURE_BINDING;
-        let hdr = self.texture("hdr", (width, height), HDR_FORMAT, sampled | wgpu::TextureUsages::COPY_SRC);
+        let hdr = self.texture("hdr", (width, height), HDR_FORMAT, sampled);
+        let hdr_aa = self.texture("hdr_aa", (width, height), HDR_FORMAT, sampled | wgpu::TextureUsages::COPY_SRC);
         let mut down = Vec::new();
         let mut size = (width, height);
         for i in 0..m.levels("bloom_down")? {
@@ -418,6 +420,7 @@ impl Renderer {
             ("stats".to_string(), Bound::Buffer(self.stats.clone())),
             ("cone".to_string(), Bound::Buffer(cone)),
             ("hdr".to_string(), Bound::Textures(vec![hdr])),
+            ("hdr_aa".to_string(), Bound::Textures(vec![hdr_aa])),
             ("bloom_down".to_string(), Bound::Textures(down)),
             ("bloom_up".to_string(), Bound::Textures(up)),
             ("ldr".to_string(), Bound::Textures(vec![ldr])),
@@ -448,6 +451,9 @@ impl Renderer {
         }
         if opts.cone_tile == 0 || opts.cone_tile > 64 {
             return Err(Error::bad_input("cone tile", "must be 1..=64 pixels"));
+        }
+        if opts.aa == 0 || opts.aa > 64 {
+            return Err(Error::bad_input("aa", "samples per pixel must be 1..=64"));
         }
         if !(opts.cone_stop >= 1.0 && opts.cone_stop.is_finite()) {
             return Err(Error::bad_input("cone stop", "must be >= 1 (stopping earlier would not be conservative)"));
@@ -492,7 +498,8 @@ impl Renderer {
         };
         copy(&mut enc, t.table.texture("ldr"), &t.ldr_read, t.ldr_row);
         if opts.read_hdr {
-            copy(&mut enc, t.table.texture("hdr"), &t.hdr_read, t.hdr_row);
+            // After anti-aliasing: what bloom and the tone map read (alpha: the centre ray's hit).
+            copy(&mut enc, t.table.texture("hdr_aa"), &t.hdr_read, t.hdr_row);
         }
         let read_cone = opts.read_cone && opts.cone;
         if read_cone {

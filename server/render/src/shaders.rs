@@ -18,6 +18,7 @@ pub const FILES: &[(&str, &str)] = &[
     ("lighting/lighting.wgsl", include_str!("../../../shaders/lighting/lighting.wgsl")),
     ("march/map.wgsl", include_str!("../../../shaders/march/map.wgsl")),
     ("march/marcher.wgsl", include_str!("../../../shaders/march/marcher.wgsl")),
+    ("passes/aa.wgsl", include_str!("../../../shaders/passes/aa.wgsl")),
     ("passes/cone.wgsl", include_str!("../../../shaders/passes/cone.wgsl")),
     ("passes/march.wgsl", include_str!("../../../shaders/passes/march.wgsl")),
     ("passes/stats.wgsl", include_str!("../../../shaders/passes/stats.wgsl")),

@@ -38,6 +38,10 @@ pub struct Globals {
     pub grade_post: [f32; 4],
     pub params: [[f32; 4]; 4],
     pub bands: [[f32; 4]; 16],
+    pub relax: [f32; 4],
+    pub cost: [f32; 4],
+    pub reflect: [f32; 4],
+    pub aa: [f32; 4],
 }
 
 /// One documented field: name as in WGSL, byte offset and size, meaning per component,
@@ -85,6 +89,10 @@ pub const FIELDS: &[FieldDoc] = &[
     field!(grade_post, "x contrast about mid grey (1 = unchanged), yzw 0", "frame.visual.palette"),
     field!(params, 4, "16 scene parameters in catalog order, 4 per vec4 (param i = params[i/4][i%4]); unused = 0", "frame.params (rig)"),
     field!(bands, 16, "64 spectrum bands, 4 per vec4", "frame.bands"),
+    field!(relax, "over-relaxation omega, 1 = plain sphere tracing: x primary and reflection rays, y soft shadows, z cone prepass, w 0", "RenderOptions"),
+    field!(cost, "x soft-shadow step cap, y AO taps (spread over the same 0.1..0.42 range), z AO at reflection hits 0/1, w largest soft-shadow step (world units)", "RenderOptions"),
+    field!(reflect, "x least reflectivity of a surface that traces a bounce (0.01 at the least), y reflection step cap, z reflection hit threshold as a multiple of the primary one (>= 1), w 0", "catalog look, RenderOptions"),
+    field!(aa, "adaptive supersampling: x samples of a flagged pixel (1 = off), y contrast of tone-mapped luminance to a neighbour that flags it (< 0: every pixel), z relative step of hit distance that flags it, w 0", "RenderOptions"),
 ];
 
 fn finite_or(v: f32, fallback: f32) -> f32 {
@@ -170,6 +178,11 @@ impl Globals {
         g.post = [look.exposure * finite_or(vis.exposure, 1.0).max(0.0), look.bloom_threshold, bloom, tonemap];
         g.grade = [pal.base_hue.rem_euclid(1.0), pal.accent_hue.rem_euclid(1.0), pal.saturation.clamp(0.0, 4.0), strength];
         g.grade_post = [pal.contrast.clamp(0.25, 4.0), 0.0, 0.0, 0.0];
+
+        g.relax = [opts.omega.max(1.0), opts.shadow_omega.max(1.0), opts.cone_omega.max(1.0), 0.0];
+        g.cost = [opts.shadow_steps.max(1) as f32, opts.ao_taps.max(1) as f32, flag(opts.reflection_ao), opts.shadow_max_step];
+        g.reflect = [opts.reflection_min, opts.reflection_steps.unwrap_or(max_steps / 2).max(1) as f32, opts.reflection_hit_scale.max(1.0), 0.0];
+        g.aa = [opts.aa.max(1) as f32, opts.aa_contrast, opts.aa_depth, 0.0];
 
         for (i, p) in scene.params.iter().take(MAX_PARAMS).enumerate() {
             let v = frame.params.get(&p.name).copied().filter(|v| v.is_finite()).unwrap_or(p.default);

@@ -3,10 +3,10 @@
 // packed[G.cam_up + 3] is cam_up.w.
 
 /** Size of the Globals block in bytes. */
-export const GLOBALS_SIZE = 640;
+export const GLOBALS_SIZE = 704;
 
 /** Floats in the Globals block. */
-export const GLOBALS_FLOATS = 160;
+export const GLOBALS_FLOATS = 176;
 
 /** First float index of each field (its byte offset / 4). */
 export const G = {
@@ -54,6 +54,14 @@ export const G = {
   params: 80,
   /** 64 spectrum bands, 4 per vec4. Source: frame.bands. Bytes 384..640. */
   bands: 96,
+  /** over-relaxation omega, 1 = plain sphere tracing: x primary and reflection rays, y soft shadows, z cone prepass, w 0. Source: RenderOptions. Bytes 640..656. */
+  relax: 160,
+  /** x soft-shadow step cap, y AO taps (spread over the same 0.1..0.42 range), z AO at reflection hits 0/1, w largest soft-shadow step (world units). Source: RenderOptions. Bytes 656..672. */
+  cost: 164,
+  /** x least reflectivity of a surface that traces a bounce (0.01 at the least), y reflection step cap, z reflection hit threshold as a multiple of the primary one (>= 1), w 0. Source: catalog look, RenderOptions. Bytes 672..688. */
+  reflect: 168,
+  /** adaptive supersampling: x samples of a flagged pixel (1 = off), y contrast of tone-mapped luminance to a neighbour that flags it (< 0: every pixel), z relative step of hit distance that flags it, w 0. Source: RenderOptions. Bytes 688..704. */
+  aa: 172,
 } as const;
 
 /** Length of each field in floats. */
@@ -80,6 +88,10 @@ export const G_FLOATS = {
   grade_post: 4,
   params: 16,
   bands: 64,
+  relax: 4,
+  cost: 4,
+  reflect: 4,
+  aa: 4,
 } as const;
 
 /** A Globals field name. */

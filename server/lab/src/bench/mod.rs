@@ -2,8 +2,8 @@
 //! Each module holds its command-line arguments and its `run`; the binary only dispatches.
 //!
 //! * [`analysis`] real-time factor of the audio analysis, side by side with aubio
-//! * [`render`]   cone marching on/off per scene; error against time ([`render_diagnose`]
-//!   attributes the cone on/off differences)
+//! * [`render`]   cone marching on/off per scene ([`render_diagnose`] attributes the cone
+//!   on/off differences; [`render_quality`]: speed against FLIP per level and switch)
 //! * [`fpga`]     the Verilator model's speed, cycles against cores, fidelity against f32
 //! * [`fpga_boards`] the FPGA view's frames a second against boards K and size
 //! * [`server`]   WebSocket load against a real server on loopback
@@ -17,4 +17,5 @@ pub mod fpga_boards;
 pub mod library;
 pub mod render;
 pub mod render_diagnose;
+pub mod render_quality;
 pub mod server;

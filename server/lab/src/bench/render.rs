@@ -1,7 +1,7 @@
 //! `raybeat bench render`: per scene, cone marching on against off (median ms per frame,
-//! SDF evaluations per pixel per pass, image difference), and a sweep of max steps and hit
-//! threshold against a converged reference (error against time: the chart's data as JSON,
-//! drawn to SVG and PNG by scripts/charts/draw.py).
+//! SDF evaluations per pixel per pass, image difference); with `--quality`, speed against
+//! accuracy of every quality level and switch (`render_quality.rs`: FLIP to a converged
+//! reference; the charts' data as JSON, drawn to SVG and PNG by scripts/charts/draw.py).
 
 use clap::Args;
 use crate::render::compare;
@@ -13,7 +13,6 @@ use raybeat_core::{Error, ParamFrame};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use super::chart::{this_command, Chart, Point, Series};
 use crate::stats::median;
 
 #[derive(Args, Debug)]
@@ -29,12 +28,21 @@ pub struct BenchRenderArgs {
     /// Song time of the synthetic frame.
     #[arg(long, default_value_t = 4.0)]
     pub time: f64,
-    /// Also sweep max steps x hit threshold on this scene and write the chart: its data to
-    /// --chart (as .json), and SVG + PNG beside it where python3 has matplotlib.
+    /// Instead of cone on/off: speed against accuracy of every quality level and switch
+    /// (FLIP to a converged reference), with one chart per scene.
     #[arg(long)]
-    pub sweep: Option<String>,
-    #[arg(long, default_value = "docs/charts/render-error-vs-time.json")]
+    pub quality: bool,
+    /// Chart data of --quality: PATH.json becomes PATH-<scene>.json per scene (SVG and PNG
+    /// beside each where python3 has matplotlib).
+    #[arg(long, default_value = "docs/charts/render-speed-vs-flip.json")]
     pub chart: PathBuf,
+    /// With --quality: only these variants (comma-separated settings as the table names
+    /// them, e.g. "fast,AA 2"); the defaults are always measured.
+    #[arg(long)]
+    pub variants: Option<String>,
+    /// With --quality: also write the reference and every variant's image as PNG here.
+    #[arg(long)]
+    pub images: Option<PathBuf>,
     /// Cone tile size K in pixels.
     #[arg(long, default_value_t = RenderOptions::default().cone_tile)]
     pub tile: u32,
@@ -75,6 +83,11 @@ pub fn run(a: BenchRenderArgs) -> anyhow::Result<()> {
             super::render_diagnose::diagnose(&mut r, name, &resolved(name, a.time), w, h, &base)?;
         }
         return Ok(());
+    }
+    if a.quality {
+        println!("adapter: {} ({:?}, {:?}); synthetic frame at t = {} s", info.name, info.device_type, info.backend, a.time);
+        let frames: Vec<ParamFrame> = names.iter().map(|n| resolved(n, a.time)).collect();
+        return super::render_quality::run(&mut r, &names, &frames, w, h, a.runs, &a.chart, a.images.as_deref(), a.variants.as_deref());
     }
     println!("adapter: {} ({:?}, {:?}); {w}x{h}; synthetic frame at t = {} s; {} runs per mode, median", info.name, info.device_type, info.backend, a.time, a.runs);
     println!();
@@ -141,70 +154,5 @@ pub fn run(a: BenchRenderArgs) -> anyhow::Result<()> {
             s.exhausted
         );
     }
-    if let Some(scene) = &a.sweep {
-        sweep(&mut r, scene, w, h, &a)?;
-    }
-    Ok(())
-}
-
-fn sweep(r: &mut Renderer, scene: &str, w: u32, h: u32, a: &BenchRenderArgs) -> anyhow::Result<()> {
-    catalog().require(scene)?;
-    let f = resolved(scene, a.time);
-    // Converged reference: many steps, a tight threshold, half steps, no cone.
-    let reference = r.render(
-        scene,
-        &f,
-        w,
-        h,
-        &RenderOptions { cone: false, max_steps: Some(1024), hit_px: Some(0.1), step_scale: Some(0.5 / catalog().get(scene).map(|s| s.lipschitz).unwrap_or(1.0)), ..Default::default() },
-    )?;
-    println!();
-    println!("Sweep on {scene} (cone on) against a reference with 1024 steps, hit 0.1 px, half steps:");
-    println!("| max steps | hit px | ms | mean abs diff | px > 2/255 |");
-    println!("|---:|---:|---:|---:|---:|");
-    let mut points = Vec::new();
-    for &hit in &[2.0f32, 1.0, 0.5, 0.25] {
-        for &steps in &[32u32, 64, 96, 128, 192, 256] {
-            let opts = RenderOptions { max_steps: Some(steps), hit_px: Some(hit), ..Default::default() };
-            r.render(scene, &f, w, h, &opts)?;
-            let mut ts = Vec::new();
-            let mut img = None;
-            for _ in 0..a.runs.clamp(1, 3) {
-                let o = r.render(scene, &f, w, h, &opts)?;
-                ts.push(o.gpu_ms);
-                img = Some(o);
-            }
-            let d = compare::diff(&reference.rgba, &img.expect("at least one run").rgba, 2);
-            let ms = median(ts);
-            println!("| {steps} | {hit} | {ms:.1} | {:.3} | {:.3}% |", d.mean_abs, 100.0 * d.frac_over);
-            points.push((hit, steps, ms, d.mean_abs));
-        }
-    }
-    println!();
-    write_chart(&a.chart, scene, w, h, &points)?;
-    Ok(())
-}
-
-/// The error-against-time chart: mean absolute error (y) against ms per frame (x), one line
-/// per hit threshold, points labelled by max steps.
-fn write_chart(path: &PathBuf, scene: &str, w: u32, h: u32, pts: &[(f32, u32, f64, f64)]) -> anyhow::Result<()> {
-    let mut hits: Vec<f32> = pts.iter().map(|p| p.0).collect();
-    hits.dedup();
-    let series = hits
-        .iter()
-        .map(|hit| Series {
-            name: format!("hit {hit} px"),
-            points: pts.iter().filter(|p| p.0 == *hit).map(|p| Point { x: p.2, y: p.3, label: p.1.to_string() }).collect(),
-        })
-        .collect();
-    let chart = Chart {
-        title: format!("{scene} {w}x{h}: error against frame time (max steps 32..256)"),
-        x_label: "ms per frame".into(),
-        y_label: "mean abs error (1/255)".into(),
-        label_name: "max steps".into(),
-        source: this_command(),
-        series,
-    };
-    chart.write(path)?;
     Ok(())
 }
