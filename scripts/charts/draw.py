@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Draw a bench chart (SVG and PNG) from its data file.
 
-    python3 scripts/charts/draw.py docs/charts/render-error-vs-time.json [MORE.json ...]
+    python3 scripts/charts/draw.py docs/charts/render-speed-vs-flip-menger.json [MORE.json ...]
 
-writes docs/charts/render-error-vs-time.svg and .png beside each data file. The data file is
-what the benches write (`raybeat bench render --sweep S --chart F`, `raybeat bench fpga
+writes docs/charts/render-speed-vs-flip-menger.svg and .png beside each data file. The data file is
+what the benches write (`raybeat bench render --quality --chart F`, `raybeat bench fpga
 --chart F`; server/lab/src/bench/chart.rs):
 
     {"title": str, "x_label": str, "y_label": str,
@@ -143,7 +143,9 @@ def draw(path):
     xs = [p["x"] for s in d["series"] for p in s["points"]]
     ys = [p["y"] for s in d["series"] for p in s["points"]]
     mode, labels = label_mode(d)
-    colours = [plt.get_cmap("tab10")(k % 10) for k in range(len(d["series"]))]
+    # tab10 holds 10 distinct colours; more series (the renderer's switches) take tab20's 20.
+    cmap, n = ("tab10", 10) if len(d["series"]) <= 10 else ("tab20", 20)
+    colours = [plt.get_cmap(cmap)(k % n) for k in range(len(d["series"]))]
 
     fig, ax = plt.subplots(figsize=(8, 4.8), dpi=100, layout="constrained")
     for k, s in enumerate(d["series"]):

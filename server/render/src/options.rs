@@ -86,7 +86,7 @@ impl Default for RenderOptions {
             ao_taps: 5,
             reflection_ao: true,
             aa: 1,
-            aa_contrast: 0.04,
+            aa_contrast: 0.1,
             aa_depth: 0.1,
             bloom: true,
             read_hdr: false,
@@ -95,24 +95,36 @@ impl Default for RenderOptions {
     }
 }
 
-/// The named quality levels `RenderOptions::level` knows, with what each is for.
+/// The named quality levels `RenderOptions::level` knows, with what each is for
+/// (measured: docs/render.md, "Quality switches and levels").
 pub const LEVELS: &[(&str, &str)] = &[
-    ("default", "the defaults: over-relaxed primary and reflection rays, 48 plain shadow steps, 5 AO taps, no AA"),
-    ("fast", "every marched ray over-relaxed, fewer shadow steps and AO taps, no AO at reflection hits (issue 20's cheaper frame)"),
+    ("default", "the defaults: over-relaxed primary and reflection rays, 48 plain shadow steps of <= 0.5, 5 AO taps, hit 0.75 px (the scene's), no AA"),
+    ("fast", "issue 20's cheaper frame: every marched ray over-relaxed, 24 shadow steps of <= 1.5, 3 AO taps and none at reflection hits, reflections only off surfaces reflecting > 0.1 with 20 steps, and a tighter hit threshold (0.25 px) that the savings pay for"),
     ("aa", "the defaults with adaptive supersampling: 4 samples where neighbours differ"),
-    ("fast-aa", "fast with adaptive supersampling: 4 samples where neighbours differ"),
+    ("fast-aa", "fast with a 0.15 px hit threshold and 4 samples where neighbours differ"),
 ];
 
 impl RenderOptions {
     /// The named quality level (see [`LEVELS`]), or None for an unknown name.
     pub fn level(name: &str) -> Option<RenderOptions> {
         let d = RenderOptions::default();
-        let fast = RenderOptions { shadow_omega: 1.6, cone_omega: 1.6, shadow_steps: 32, ao_taps: 3, reflection_ao: false, ..d.clone() };
+        let fast = RenderOptions {
+            shadow_omega: 1.6,
+            cone_omega: 1.6,
+            shadow_steps: 24,
+            shadow_max_step: 1.5,
+            ao_taps: 3,
+            reflection_ao: false,
+            reflection_min: 0.1,
+            reflection_steps: Some(20),
+            hit_px: Some(0.25),
+            ..d.clone()
+        };
         match name {
             "default" => Some(d),
             "fast" => Some(fast),
             "aa" => Some(RenderOptions { aa: 4, ..d }),
-            "fast-aa" => Some(RenderOptions { aa: 4, ..fast }),
+            "fast-aa" => Some(RenderOptions { aa: 4, hit_px: Some(0.15), ..fast }),
             _ => None,
         }
     }

@@ -57,6 +57,31 @@ fn render_writes_one_png_frame_of_the_requested_size() {
     assert_eq!((img.width(), img.height()), (64, 36));
 }
 
+/// `--quality` and `--aa` reach the shaders: the fast level with 4 AA samples draws another
+/// frame than the defaults (fewer shadow steps, AO taps, reflections; supersampled edges).
+#[test]
+fn render_quality_and_aa_change_the_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec!["render", "--scene", "lattice", "--time", "1.5", "--size", "64x36", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = raybeat(&args, &[]);
+        (o, out)
+    };
+    let (o, plain) = png("default.png", &[]);
+    if no_adapter(&o) {
+        return;
+    }
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (o, fast) = png("fast.png", &["--quality", "fast", "--aa", "4"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (image::open(&plain).unwrap().to_rgba8(), image::open(&fast).unwrap().to_rgba8());
+    assert_eq!(a.dimensions(), b.dimensions());
+    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    assert!(differing > 0, "--quality fast --aa 4 drew the default frame");
+}
+
 #[test]
 fn render_writes_a_png_sequence_into_a_directory() {
     let dir = tempfile::tempdir().unwrap();
@@ -106,8 +131,10 @@ fn missing_ffmpeg_is_reported_by_name_before_rendering() {
 
 #[test]
 fn bad_render_arguments_exit_with_code_2_and_say_why() {
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 7] = [
         (&["render", "--scene", "nope", "--out", "x.png"], "unknown scene"),
+        (&["render", "--quality", "nope", "--out", "x.png"], "--quality"),
+        (&["render", "--aa", "0", "--out", "x.png"], "--aa"),
         (&["render", "--size", "12", "--out", "x.png"], "--size"),
         (&["render", "--size", "0x10", "--out", "x.png"], "--size"),
         (&["render", "--out", "x.gif"], "--out"),

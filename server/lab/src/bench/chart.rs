@@ -133,10 +133,17 @@ mod tests {
     #[test]
     fn the_committed_docs_charts_parse_as_chart_data() {
         let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/charts");
-        for name in ["render-error-vs-time.json", "fpga-fidelity-vs-ff.json"] {
-            let c: Chart = serde_json::from_str(&std::fs::read_to_string(docs.join(name)).unwrap()).unwrap();
-            assert_eq!(c.series.iter().map(|s| s.points.len()).sum::<usize>(), 24, "{name}");
-            assert!(c.series.iter().flat_map(|s| &s.points).all(|p| p.x.is_finite() && p.y.is_finite()));
+        let read = |name: &str| -> Chart { serde_json::from_str(&std::fs::read_to_string(docs.join(name)).unwrap()).unwrap() };
+        let c = read("fpga-fidelity-vs-ff.json");
+        assert_eq!(c.series.iter().map(|s| s.points.len()).sum::<usize>(), 24);
+        assert!(c.series.iter().flat_map(|s| &s.points).all(|p| p.x.is_finite() && p.y.is_finite()));
+        // The renderer's speed-against-accuracy charts (raybeat bench render --quality): one
+        // per scene of the targets, each with a point per quality level.
+        for scene in ["menger", "lattice", "synthwave"] {
+            let c = read(&format!("render-speed-vs-flip-{scene}.json"));
+            assert!(c.series.iter().flat_map(|s| &s.points).all(|p| p.x > 0.0 && p.y.is_finite() && p.y >= 0.0), "{scene}");
+            let levels: Vec<&str> = c.series.iter().find(|s| s.name == "level").unwrap().points.iter().map(|p| p.label.as_str()).collect();
+            assert_eq!(levels, raybeat_render::LEVELS.iter().map(|(n, _)| *n).collect::<Vec<_>>(), "{scene}");
         }
     }
 

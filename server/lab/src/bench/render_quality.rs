@@ -57,25 +57,23 @@ fn variants() -> Vec<Variant> {
     for steps in [32u32, 24] {
         out.push(v("shadow steps", &format!("{steps} shadow steps"), RenderOptions { shadow_steps: steps, ..d.clone() }));
     }
-    out.push(v("shadow step", "shadow step <= 1", RenderOptions { shadow_max_step: 1.0, ..d.clone() }));
-    out.push(v("reflection min", "reflect if > 0.1", RenderOptions { reflection_min: 0.1, ..d.clone() }));
-    for steps in [40u32, 20] {
-        out.push(v("reflection steps", &format!("{steps} reflection steps"), RenderOptions { reflection_steps: Some(steps), ..d.clone() }));
-    }
-    out.push(v("reflection hit", "reflection hit x4", RenderOptions { reflection_hit_scale: 4.0, ..d.clone() }));
+    out.push(v("shadow step", "shadow step <= 1.5", RenderOptions { shadow_max_step: 1.5, ..d.clone() }));
     for taps in [3u32, 2] {
         out.push(v("AO taps", &format!("{taps} AO taps"), RenderOptions { ao_taps: taps, ..d.clone() }));
     }
     out.push(v("reflection AO", "no reflection AO", RenderOptions { reflection_ao: false, ..d.clone() }));
-    for hit in [0.5f32, 0.25] {
+    out.push(v("reflection min", "reflect if > 0.1", RenderOptions { reflection_min: 0.1, ..d.clone() }));
+    for steps in [40u32, 20] {
+        out.push(v("reflection steps", &format!("{steps} reflection steps"), RenderOptions { reflection_steps: Some(steps), ..d.clone() }));
+    }
+    out.push(v("reflection hit", "reflection hit x2", RenderOptions { reflection_hit_scale: 2.0, ..d.clone() }));
+    for hit in [0.5f32, 0.25, 0.15] {
         out.push(v("hit threshold", &format!("hit {hit} px"), RenderOptions { hit_px: Some(hit), ..d.clone() }));
     }
-    for (aa, hit) in [(4u32, 0.5f32), (4, 0.25), (8, 0.25)] {
-        out.push(v("AA + hit threshold", &format!("AA {aa} hit {hit} px"), RenderOptions { aa, hit_px: Some(hit), ..d.clone() }));
-    }
-    for aa in [2u32, 8] {
+    for aa in [2u32, 4, 8] {
         out.push(v("AA samples", &format!("AA {aa}"), RenderOptions { aa, ..d.clone() }));
     }
+    out.push(v("AA + hit threshold", "AA 4 hit 0.25 px", RenderOptions { aa: 4, hit_px: Some(0.25), ..d.clone() }));
     out
 }
 
