@@ -24,6 +24,57 @@ const CONE_OVER: u8 = 2;
 
 const TIMES: [f64; 2] = [1.25, 7.6];
 
+/// Pixels whose hit (in `off`, rendered with the cone off and read_hdr) lies before the start
+/// distance its tile got from the prepass in `on` (read_cone); hit distances are f16.
+fn hits_before_start(off: &raybeat_render::RenderOutput, on: &raybeat_render::RenderOutput) -> usize {
+    let hits_off = off.hdr.as_ref().unwrap();
+    let starts = on.cone.as_ref().unwrap();
+    let k = RenderOptions::default().cone_tile as usize;
+    let tiles_x = (W as usize).div_ceil(k);
+    hits_off
+        .iter()
+        .enumerate()
+        .filter(|(i, px)| {
+            let start = starts[(i / W as usize / k) * tiles_x + (i % W as usize) / k];
+            px[3] >= 0.0 && start > px[3] * 1.002 + 1e-3
+        })
+        .count()
+}
+
+/// The over-relaxed cone prepass (issue 20's `cone_omega`) keeps its start conservative for
+/// every scene at both times: a relaxed step stands only where its ball reaches back to the
+/// previous one. It must also still skip about as far as the plain prepass (a prepass that
+/// started every ray at 0 would be conservative too).
+#[test]
+fn relaxed_cone_prepass_stays_conservative_and_skips_as_far() {
+    let Some(mut r) = renderer() else { return };
+    let mut failures = Vec::new();
+    for def in &raybeat_core::scene::catalog().scenes {
+        let scene = def.name.as_str();
+        for t in TIMES {
+            let f = frame(scene, t);
+            let off = r.render(scene, &f, W, H, &RenderOptions { cone: false, read_hdr: true, ..Default::default() }).unwrap();
+            let plain = r.render(scene, &f, W, H, &RenderOptions { read_cone: true, ..Default::default() }).unwrap();
+            let relaxed = r.render(scene, &f, W, H, &RenderOptions { read_cone: true, cone_omega: 1.6, ..Default::default() }).unwrap();
+            let before = hits_before_start(&off, &relaxed);
+            let sum = |o: &raybeat_render::RenderOutput| o.cone.as_ref().unwrap().iter().map(|&v| v as f64).sum::<f64>();
+            let (sp, sr) = (sum(&plain), sum(&relaxed));
+            eprintln!(
+                "{scene} t={t}: relaxed cone: {before} hits before the start; starts sum {sr:.1} (plain {sp:.1}); cone evals/px {:.3} (plain {:.3})",
+                relaxed.stats.cone_per_pixel(),
+                plain.stats.cone_per_pixel()
+            );
+            if before != 0 {
+                failures.push(format!("{scene} t={t}: {before} pixels hit before the relaxed cone's start"));
+            }
+            if sr < 0.95 * sp {
+                failures.push(format!("{scene} t={t}: the relaxed cone skips {sr:.1} in all, the plain one {sp:.1}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("; "));
+}
+
 fn cone_on_matches_off(scene: &str, bound: f64) {
     let Some(mut r) = renderer() else { return };
     let mut failures = Vec::new();
@@ -31,18 +82,7 @@ fn cone_on_matches_off(scene: &str, bound: f64) {
         let f = frame(scene, t);
         let on = r.render(scene, &f, W, H, &RenderOptions { read_hdr: true, read_cone: true, ..Default::default() }).unwrap();
         let off = r.render(scene, &f, W, H, &RenderOptions { cone: false, read_hdr: true, ..Default::default() }).unwrap();
-        let hits_off = off.hdr.as_ref().unwrap();
-        let starts = on.cone.as_ref().unwrap();
-        let k = RenderOptions::default().cone_tile as usize;
-        let tiles_x = (W as usize).div_ceil(k);
-        let before_start = hits_off
-            .iter()
-            .enumerate()
-            .filter(|(i, px)| {
-                let start = starts[(i / W as usize / k) * tiles_x + (i % W as usize) / k];
-                px[3] >= 0.0 && start > px[3] * 1.002 + 1e-3
-            })
-            .count();
+        let before_start = hits_before_start(&off, &on);
         let d = compare::diff(&on.rgba, &off.rgba, CONE_OVER);
         eprintln!(
             "{scene} t={t}: cone on/off {:.3}% px > 2/255 ({} px), mean abs {:.3}, max {}; hits before the cone start {before_start}; primary evals/px off {:.1}, on {:.1} + cone {:.2}",
