@@ -109,6 +109,11 @@ fn assert_finite_hdr(scene: &str, f: &ParamFrame, what: &str) {
         let out = r.render(scene, f, 96, 54, &RenderOptions { cone, read_hdr: true, ..Default::default() }).unwrap();
         assert_eq!(out.hdr_non_finite(), Some(0), "{scene} ({what}, cone {cone}): NaN/Inf in the HDR buffer");
     }
+    // The fast level with AA: relaxed shadow and cone rays, the tighter threshold, and the
+    // supersampled pixels (the HDR read back is the aa pass's output).
+    let fast_aa = RenderOptions { read_hdr: true, ..RenderOptions::level("fast-aa").unwrap() };
+    let out = r.render(scene, f, 96, 54, &fast_aa).unwrap();
+    assert_eq!(out.hdr_non_finite(), Some(0), "{scene} ({what}, fast-aa): NaN/Inf in the HDR buffer");
 }
 
 fn with_camera(scene: &str, eye: [f32; 3], target: [f32; 3]) -> ParamFrame {
