@@ -100,7 +100,7 @@ impl Default for RenderOptions {
 pub const LEVELS: &[(&str, &str)] = &[
     ("default", "the defaults: over-relaxed primary and reflection rays, 48 plain shadow steps of <= 0.5, 5 AO taps, hit 0.75 px (the scene's), no AA"),
     ("fast", "issue 20's cheaper frame: every marched ray over-relaxed, 24 shadow steps of <= 1.5, 3 AO taps and none at reflection hits, reflections only off surfaces reflecting > 0.1 with 20 steps, and a tighter hit threshold (0.25 px) that the savings pay for"),
-    ("aa", "the defaults with adaptive supersampling: 4 samples where neighbours differ"),
+    ("aa", "anti-aliased at about the defaults' cost: 2 samples where neighbours differ, a 0.15 px hit threshold, and fast's cheap savings (relaxed shadow and cone rays, 32 shadow steps of <= 1.5, 3 AO taps, none at reflection hits)"),
     ("fast-aa", "fast with a 0.15 px hit threshold and 4 samples where neighbours differ"),
 ];
 
@@ -123,7 +123,17 @@ impl RenderOptions {
         match name {
             "default" => Some(d),
             "fast" => Some(fast),
-            "aa" => Some(RenderOptions { aa: 4, ..d }),
+            "aa" => Some(RenderOptions {
+                aa: 2,
+                hit_px: Some(0.15),
+                shadow_omega: 1.6,
+                cone_omega: 1.6,
+                shadow_steps: 32,
+                shadow_max_step: 1.5,
+                ao_taps: 3,
+                reflection_ao: false,
+                ..d
+            }),
             "fast-aa" => Some(RenderOptions { aa: 4, hit_px: Some(0.15), ..fast }),
             _ => None,
         }

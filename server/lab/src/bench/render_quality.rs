@@ -74,6 +74,8 @@ fn variants() -> Vec<Variant> {
         out.push(v("AA samples", &format!("AA {aa}"), RenderOptions { aa, ..d.clone() }));
     }
     out.push(v("AA + hit threshold", "AA 4 hit 0.25 px", RenderOptions { aa: 4, hit_px: Some(0.25), ..d.clone() }));
+    let aa = RenderOptions::level("aa").expect("listed level");
+    out.push(v("aa flag contrast", "aa, contrast 0.2", RenderOptions { aa_contrast: 0.2, ..aa }));
     out
 }
 
