@@ -108,8 +108,12 @@ impl Subscription {
     }
 }
 
-/// Frames each board's latency estimate looks back over.
-const LATENCY_WINDOW: usize = 8;
+/// Frames the view's latency estimate (their median) looks back over. Three: one slow frame
+/// does not move it, and two frames at a new speed (the machine got busier or quieter) do.
+/// With 8, frames rendered while other work held the cores kept the estimate at twice the
+/// latency for four frames after the work ended, and those frames showed the song 0.4 s
+/// early (a fresh-clone test run).
+const LATENCY_WINDOW: usize = 3;
 /// Added to the expected latency when asking for the frame ahead: sending and drawing it.
 const AHEAD_MARGIN: Duration = Duration::from_millis(30);
 /// A board told `busy` (the process cap) sits out this long before it asks again.
