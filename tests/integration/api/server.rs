@@ -228,8 +228,11 @@ async fn the_library_counts_reach_every_session_as_they_change() {
         let m = next_of(&mut ws, "library", deadline.saturating_duration_since(Instant::now())).await;
         seen += 1;
         let l = &m["library"];
-        assert_eq!(l["total"], 2, "{m}");
-        if l["ready"] == 2 {
+        // The demo joins the library as the server starts, the upload here; on a loaded
+        // machine the upload's first counts can come before the demo is in (total 1).
+        let total = l["total"].as_u64().unwrap();
+        assert!((1..=2).contains(&total), "{m}");
+        if total == 2 && l["ready"] == 2 {
             assert_eq!((l["queued"].as_u64(), l["analyzing"].as_u64()), (Some(0), Some(0)));
             break;
         }
