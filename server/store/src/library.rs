@@ -538,10 +538,21 @@ impl Library {
 
     /// Applies a scan's findings: new rows, changed rows (re-analysed, the old result served
     /// until then), rows whose file is gone. One transaction for the database.
-    pub(crate) fn apply_scan(&self, added: Vec<SongRow>, changed: Vec<SongRow>, touched: Vec<SongRow>, gone: Vec<String>) -> Result<()> {
+    ///
+    /// The findings may be stale: the folder was listed without the index lock, so an upload
+    /// (or the watcher) may have added a song since. Under the lock, a "new" file that already
+    /// has a row is skipped, and a "gone" row whose file exists is kept (a scan that listed the
+    /// uploads folder just before an upload landed would otherwise delete that upload's row).
+    /// Returns how many rows were added and removed.
+    pub(crate) fn apply_scan(&self, added: Vec<SongRow>, changed: Vec<SongRow>, touched: Vec<SongRow>, gone: Vec<String>) -> Result<(usize, usize)> {
         let mut idx = self.index.write().unwrap();
+        let known: std::collections::HashSet<PathBuf> = idx.songs.values().map(|e| e.row.path.clone()).collect();
+        let gone: Vec<String> = gone.into_iter().filter(|id| idx.songs.get(id).is_some_and(|e| !e.row.path.exists())).collect();
         let mut added_rows = Vec::with_capacity(added.len());
         for mut row in added {
+            if known.contains(&row.path) {
+                continue;
+            }
             row.id = idx.unique_id(&row.id);
             idx.insert(row.clone());
             added_rows.push(row);
@@ -573,13 +584,14 @@ impl Library {
             self.db.delete_song(id)?;
             self.cache.lock().unwrap().retain(|(k, _)| k != id);
         }
+        let counts = (added_rows.len(), gone.len());
         for r in added_rows {
             self.enqueue(r.id);
         }
         for id in requeue {
             self.enqueue(id);
         }
-        Ok(())
+        Ok(counts)
     }
 
     /// The rows whose file lies under `dir` (the scan compares them with the folder).

@@ -96,9 +96,43 @@ fn scan_inner(lib: &Library, dir: &Path, kind: SongKind) -> Result<ScanReport> {
         }
     }
     let gone: Vec<String> = known.into_values().map(|r| r.id).collect();
-    report.added = added.len();
     report.changed = changed.len();
-    report.removed = gone.len();
-    lib.apply_scan(added, changed, touched, gone)?;
+    (report.added, report.removed) = lib.apply_scan(added, changed, touched, gone)?;
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use raybeat_core::audio::analyzer::AnalyzerConfig;
+    use raybeat_core::audio::decode::{encode_wav_i16, probe_file, DecodeLimits, DecodedAudio};
+
+    /// A scan lists the folder without the index lock. An upload that lands between the
+    /// listing and the scan's apply step is, to that scan, a new file (if listed) and a row
+    /// without a listed file ("gone"). Neither may cost the upload its row or duplicate it.
+    #[test]
+    fn findings_made_stale_by_an_upload_lose_and_duplicate_nothing_while_really_gone_rows_go() {
+        let dir = tempfile::tempdir().unwrap();
+        let lib = Library::open(crate::StoreConfig::new(dir.path().to_path_buf(), AnalyzerConfig::default())).unwrap();
+        let audio = DecodedAudio { sample_rate: 22_050, channels: 1, interleaved: vec![0.1; 22_050] };
+        let upload = |name: &str| {
+            let incoming = dir.path().join(format!("{name}.part"));
+            std::fs::write(&incoming, encode_wav_i16(&audio)).unwrap();
+            let probe = probe_file(&incoming, &DecodeLimits::server_default()).unwrap();
+            lib.add_upload(name, &probe, &incoming).unwrap()
+        };
+        let kept = upload("kept");
+        let stale_new = SongRow::new("kept".into(), SongKind::Upload, kept.path.clone(), "kept".into());
+        let (added, removed) = lib.apply_scan(vec![stale_new], vec![], vec![], vec![kept.id.clone()]).unwrap();
+        assert_eq!((added, removed), (0, 0));
+        let uploads: Vec<SongRow> = lib.rows().into_iter().filter(|r| r.kind == SongKind::Upload).collect();
+        assert_eq!(uploads.len(), 1, "{:?}", uploads.iter().map(|r| &r.id).collect::<Vec<_>>());
+        assert_eq!(uploads[0].id, kept.id);
+
+        let deleted = upload("deleted");
+        std::fs::remove_file(&deleted.path).unwrap();
+        assert_eq!(lib.apply_scan(vec![], vec![], vec![], vec![deleted.id.clone()]).unwrap(), (0, 1));
+        assert!(lib.row(&deleted.id).is_none(), "a row whose file is really gone is removed");
+        assert!(lib.row(&kept.id).is_some());
+    }
 }
