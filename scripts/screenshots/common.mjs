@@ -15,9 +15,10 @@ export const arg = (name, dflt) => {
 };
 
 /** Starts `bin serve` with `extra` arguments (and a temporary data folder unless `data`
- * names one); resolves to { server, base } once it prints its URL. */
-export async function startServer(bin, extra = [], data = undefined) {
-  const args = ['serve', '--addr', '127.0.0.1:0', '--data', data ?? mkdtempSync(join(tmpdir(), 'raybeat-shots-')), '--web', join(root, 'web/dist'), ...extra];
+ * names one, the built page of web/dist unless `web` names another); resolves to
+ * { server, base } once it prints its URL. */
+export async function startServer(bin, extra = [], data = undefined, web = join(root, 'web/dist')) {
+  const args = ['serve', '--addr', '127.0.0.1:0', '--data', data ?? mkdtempSync(join(tmpdir(), 'raybeat-shots-')), '--web', web, ...extra];
   const server = spawn(bin, args, { stdio: ['ignore', 'pipe', 'inherit'] });
   const base = await new Promise((ok, fail) => {
     server.stdout.on('data', (b) => {

@@ -151,7 +151,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
         return vec4<f32>(background(ray.dir) + globals.glow.rgb * g, -1.0);
     }
     if (g_count_rays) {
-        g_counts[STAT_HITS] += 1u;
+        count_eval(STAT_HITS);
     }
     var p = ray.origin + ray.dir * h.t;
     let fp = footprint(h.t);

@@ -1,4 +1,5 @@
-// The one entry into the scene's distance field, with per-category evaluation counting,
+// The one entry into the scene's distance field, with per-category evaluation counting
+// (count_eval: passes/stats.wgsl, or the no-op passes/stats_off.wgsl where nobody reads counts),
 // and the camera model shared by the cone prepass and the main pass (so both march the same
 // rays through the same scene).
 
@@ -13,8 +14,6 @@ const STAT_EXHAUSTED: u32 = 6u;   // primary rays that ran out of steps
 const STAT_HITS: u32 = 7u;        // primary rays that hit a surface
 const STAT_COUNT: u32 = 8u;
 
-var<private> g_counts: array<u32, 8>;
-
 var<private> g_category: u32 = 1u;
 
 // False while the anti-aliasing pass traces a pixel's extra samples: their evaluations count
@@ -22,7 +21,7 @@ var<private> g_category: u32 = 1u;
 var<private> g_count_rays: bool = true;
 
 fn map(p: vec3<f32>) -> f32 {
-    g_counts[g_category] += 1u;
+    count_eval(g_category);
     return scene_sdf(p);
 }
 

@@ -227,7 +227,7 @@ fn march_ray(ro: vec3<f32>, rd: vec3<f32>, t_start: f32, max_steps: u32, max_dis
     if ((near >= max_steps || i >= all_steps) && t <= max_dist) {
         // Out of steps (grazing rays): count primary rays; call it a hit only when close.
         if (path0 == 0.0 && g_count_rays) {
-            g_counts[STAT_EXHAUSTED] += 1u;
+            count_eval(STAT_EXHAUSTED);
         }
         let d = map(ro + rd * t);
         h.hit = d < 4.0 * eps_px * footprint(path0 + t);

@@ -4,6 +4,13 @@
 
 var<workgroup> wg_counts: array<atomic<u32>, 8>;
 
+// This invocation's counts, by category (STAT_*: march/map.wgsl).
+var<private> g_counts: array<u32, 8>;
+
+fn count_eval(category: u32) {
+    g_counts[category] += 1u;
+}
+
 // Must be reached by every invocation of the workgroup (it contains a barrier).
 fn flush_counts(local_index: u32) {
     for (var i = 0u; i < STAT_COUNT; i = i + 1u) {

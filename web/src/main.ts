@@ -204,14 +204,15 @@ try {
   showGpuError(e instanceof Error ? e.message : String(e));
 }
 
-// The quality controller holds the target frame rate (`?fps=30` sets it; `?quality=high`
+// The quality controller holds the target frame rate (`?fps=30` sets it; `?min_fps=12` the rate
+// it shrinks the render scale below the coarsest level for; `?quality=high`
 // pins a level, e.g. for screenshots) by moving along the ladder in quality.ts.
 const query = new URLSearchParams(location.search);
-const quality = new QualityController({ target: Number(query.get('fps')) || 60 });
+const quality = new QualityController({ target: Number(query.get('fps')) || 60, ...(Number(query.get('min_fps')) > 0 ? { minFps: Number(query.get('min_fps')) } : {}) });
 const pinned = LADDER.findIndex((l) => l.name === query.get('quality'));
 if (pinned >= 0) quality.index = pinned;
 const applyQuality = () => {
-  setRenderScale(quality.level.scale);
+  setRenderScale(quality.scale);
   if (renderer) renderer.level = quality.level;
 };
 applyQuality();
@@ -229,15 +230,17 @@ const loop = (now: number) => {
   const d = socket.frames.at(player.displayTime());
   if (d) {
     const frame = d.frame;
-    if (renderer) renderer.draw(frame, d.globals);
-    else fpsCount++;
+    if (renderer) {
+      renderer.draw(frame, d.globals);
+      if (renderer.compiling) quality.restart();
+    } else fpsCount++;
     drawSpectrum(frame);
     if (now - fpsSince > 1000) {
       fpsShown = (fpsCount * 1000) / (now - fpsSince);
       fpsCount = 0;
       fpsSince = now;
     }
-    updateReadouts(frame, el.audio.duration, fpsShown, socket.lagMs, renderer ? `${quality.level.name} ×${quality.level.scale}` : '');
+    updateReadouts(frame, el.audio.duration, fpsShown, socket.lagMs, renderer ? `${quality.level.name} ×${+quality.scale.toFixed(2)}` : '');
   }
   requestAnimationFrame(loop);
 };

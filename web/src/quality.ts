@@ -55,23 +55,40 @@ export interface ControllerOptions {
   /** Step up only after the GPU took under this share of the frame budget for `upAfterMs`. */
   upShare: number;
   upAfterMs: number;
+  /** Below the coarsest level the render scale shrinks further, but only to hold this rate
+   * (a target the GPU cannot reach, e.g. 60 fps where compositing the page alone takes
+   * 30 ms, must not shrink the picture to nothing). */
+  minFps: number;
+  /** The smallest render scale that trimming reaches: 0.07 of a 960x540 canvas is 67x37
+   * pixels, where the menger is still a corridor; at 0.05 it was a blur. */
+  minScale: number;
 }
 
-export const DEFAULTS: ControllerOptions = { target: 60, start: MEDIUM, holdMs: 700, upShare: 0.45, upAfterMs: 3000 };
+/** Starts at the coarsest level: a weak GPU's first frame at `medium` took 8.5 s on SwiftShader
+ * (the page froze that long); a fast GPU climbs from there in a few hold periods. */
+export const DEFAULTS: ControllerOptions = { target: 60, start: LADDER.length - 1, holdMs: 700, upShare: 0.45, upAfterMs: 3000, minFps: 20, minScale: 0.07 };
 
 /**
- * Picks the level from measured frames. Down: when the frame rate over the last hold period
- * is under 85% of the target, by as many levels as the shortfall needs (each level is
- * about 1.5-2x cheaper), so a page at 1 fps reaches its level in seconds, not minutes. Up:
- * one level after the GPU stayed well inside the budget for `upAfterMs`.
+ * Picks the level and the render scale from measured frames.
+ * - Down: when the frame rate over the last hold period is under 85% of the target, by as
+ *   many levels as the shortfall needs (each level is about 1.5-2x cheaper), so a page at
+ *   1 fps reaches its level in seconds, not minutes.
+ * - Below the coarsest level: the render scale is trimmed (pixels in proportion to the
+ *   shortfall) while the rate is under `minFps`, and grown back above 1.5x `minFps`.
+ * - Up: at first (until the first step down) by as many levels as the GPU's spare time
+ *   predicts, each hold period; after that one level after the GPU stayed well inside the
+ *   budget for `upAfterMs`. A trimmed scale is restored before any level is climbed.
  */
 export class QualityController {
   readonly opts: ControllerOptions;
   index: number;
+  /** Render scale relative to the level's own (1 unless trimmed below the coarsest level). */
+  trim = 1;
   private since: number | null = null;
   private frames = 0;
   private gpuMax = 0;
   private fastSince: number | null = null;
+  private probing = true;
 
   constructor(opts: Partial<ControllerOptions> = {}) {
     this.opts = { ...DEFAULTS, ...opts };
@@ -82,7 +99,19 @@ export class QualityController {
     return LADDER[this.index];
   }
 
-  /** A frame finished at `now` (ms) after `gpuMs` of GPU work; true when the level changed. */
+  /** The render scale to draw at: the level's, trimmed. */
+  get scale(): number {
+    return this.level.scale * this.trim;
+  }
+
+  /** Forget the current measurement window (frames held back while pipelines compiled are
+   * not the GPU being slow). */
+  restart(): void {
+    this.since = null;
+    this.fastSince = null;
+  }
+
+  /** A frame finished at `now` (ms) after `gpuMs` of GPU work; true when the level or scale changed. */
   frame(now: number, gpuMs: number): boolean {
     if (this.since === null) {
       this.since = now;
@@ -94,25 +123,42 @@ export class QualityController {
     this.gpuMax = Math.max(this.gpuMax, gpuMs);
     const elapsed = now - this.since;
     const budget = 1000 / this.opts.target;
+    const o = this.opts;
     // Fast frames: count how long the GPU has had room to spare.
-    if (gpuMs < this.opts.upShare * budget) this.fastSince ??= now;
+    if (gpuMs < o.upShare * budget) this.fastSince ??= now;
     else this.fastSince = null;
-    if (elapsed < this.opts.holdMs) return false;
+    if (elapsed < o.holdMs) return false;
     const fps = (this.frames * 1000) / elapsed;
+    const last = LADDER.length - 1;
     let next = this.index;
-    if (fps < 0.85 * this.opts.target) {
+    let trim = this.trim;
+    const roomy = this.gpuMax < o.upShare * budget;
+    if (fps < 0.85 * o.target && this.index < last) {
       // Each level costs roughly half the one above (the scale's pixels, fewer steps).
-      const steps = Math.max(1, Math.round(Math.log2(this.opts.target / Math.max(fps, 0.1)) / 1.2));
-      next = Math.min(LADDER.length - 1, this.index + steps);
-    } else if (this.fastSince !== null && now - this.fastSince >= this.opts.upAfterMs && this.gpuMax < this.opts.upShare * budget) {
+      const steps = Math.max(1, Math.round(Math.log2(o.target / Math.max(fps, 0.1)) / 1.2));
+      next = Math.min(last, this.index + steps);
+      this.probing = false;
+    } else if (this.index === last && fps < o.minFps && this.scale > o.minScale) {
+      // Pixels in proportion to the shortfall, at most halved per period.
+      trim = Math.max(o.minScale / this.level.scale, trim * Math.max(0.7, Math.min(0.95, Math.sqrt(fps / o.minFps))));
+      this.probing = false;
+    } else if (trim < 1 && (fps > 1.5 * o.minFps || roomy)) {
+      trim = Math.min(1, trim * 1.15);
+    } else if (this.probing && roomy && this.index > 0) {
+      // The GPU's spare time predicts how many levels up still fit (each ~2x dearer).
+      const steps = Math.max(1, Math.floor(Math.log2((o.upShare * budget) / Math.max(this.gpuMax, 0.05)) / 1.2));
+      next = Math.max(0, this.index - steps);
+    } else if (this.fastSince !== null && now - this.fastSince >= o.upAfterMs && roomy) {
       next = Math.max(0, this.index - 1);
       this.fastSince = null;
     }
     this.since = now;
     this.frames = 0;
     this.gpuMax = 0;
-    if (next === this.index) return false;
+    if (next === this.index && trim === this.trim) return false;
+    if (next !== this.index) trim = 1;
     this.index = next;
+    this.trim = trim;
     return true;
   }
 }

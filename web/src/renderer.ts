@@ -33,7 +33,7 @@ interface Pass {
   bindings: Binding[];
 }
 interface ResourceDef { type: string; size?: unknown; grid?: string; levels?: { of: string; minus: number } }
-interface Manifest { scene_slot: string; bloom_levels: number; resources: Record<string, ResourceDef>; passes: Pass[]; tools: Pass[] }
+interface Manifest { scene_slot: string; stats_off: { file: string; with: string }; bloom_levels: number; resources: Record<string, ResourceDef>; passes: Pass[]; tools: Pass[] }
 
 const manifest = manifestJson as unknown as Manifest;
 if (manifest.resources.globals.size !== GLOBALS_SIZE) throw new Error('shaders/manifest.json globals size differs from the generated Globals layout');
@@ -89,9 +89,13 @@ function source(file: string): string {
   return text;
 }
 
-/** The WGSL of one pass: its files in manifest order, the scene slot replaced. */
-export function composeWgsl(p: Pass, sceneFile: string | undefined): string {
-  return p.files.map((f) => (f === manifest.scene_slot ? source(sceneFile ?? '') : source(f))).join('\n');
+/** The WGSL of one pass: its files in manifest order, the scene slot replaced. The page never
+ * reads the evaluation counters, so by default it composes with the manifest's `stats_off`
+ * file in their place (same image; on SwiftShader the counters' barrier and atomics cost a
+ * third of a small frame). */
+export function composeWgsl(p: Pass, sceneFile: string | undefined, stats = false): string {
+  const file = (f: string) => (!stats && f === manifest.stats_off.file ? manifest.stats_off.with : f);
+  return p.files.map((f) => (f === manifest.scene_slot ? source(sceneFile ?? '') : source(file(f)))).join('\n');
 }
 
 function layoutEntry(b: Binding): GPUBindGroupLayoutEntry {
@@ -133,6 +137,10 @@ export interface Renderer {
   capture(frame: ParamFrame, globals: number[], w: number, h: number): Promise<Uint8Array>;
   /** Frame time of the last draw in ms (CPU side submit to queue done). */
   lastGpuMs: number;
+  /** Frames drawn to the canvas so far (finished on the GPU). */
+  framesDone: number;
+  /** True while the last `draw` waited for its scene's pipelines to compile (nothing drawn). */
+  compiling: boolean;
   /** The quality ladder's level for the page's draws (none: the scene's own look). */
   level: QualityLevel | undefined;
   /** Called when a drawn frame has finished on the GPU: its GPU time and the time it finished. */
@@ -162,18 +170,52 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
   const stats = device.createBuffer({ size: manifest.resources.stats.size as number, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
   const packed = new Float32Array(GLOBALS_FLOATS);
 
-  const build = (p: Pass, scene?: string): Built => {
+  // Pipelines are compiled asynchronously: on a software adapter a scene's passes take
+  // seconds to compile, and a synchronous build held the first frame (and a scene switch)
+  // that long. Until a frame's pipelines are ready, `draw` draws nothing (the canvas keeps
+  // the previous scene's image) and reports `compiling`; `capture` waits for them.
+  const pending = new Map<string, Promise<void>>();
+  const failed = new Map<string, unknown>();
+  const compile = (p: Pass, scene?: string): Promise<void> => {
     const key = p.per_scene ? `${p.name}:${scene}` : p.name;
-    let b = cache.get(key);
-    if (!b) {
+    if (failed.has(key)) throw failed.get(key);
+    if (cache.has(key)) return Promise.resolve();
+    let job = pending.get(key);
+    if (!job) {
       const file = scene ? (catalog.scenes.find((s) => s.name === scene)?.file as string | undefined) : undefined;
       if (p.per_scene && !file) throw new Error(`scene '${scene}' is not in the catalog`);
       const module = device.createShaderModule({ label: key, code: composeWgsl(p, file) });
       const layout = device.createBindGroupLayout({ label: key, entries: p.bindings.map(layoutEntry) });
-      const pipeline = device.createComputePipeline({ label: key, layout: device.createPipelineLayout({ bindGroupLayouts: [layout] }), compute: { module, entryPoint: p.entry } });
-      b = { pipeline, layout };
-      cache.set(key, b);
+      job = device
+        .createComputePipelineAsync({ label: key, layout: device.createPipelineLayout({ bindGroupLayouts: [layout] }), compute: { module, entryPoint: p.entry } })
+        .then(
+          (pipeline) => void cache.set(key, { pipeline, layout }),
+          (e: unknown) => void failed.set(key, e),
+        )
+        .finally(() => pending.delete(key));
+      pending.set(key, job);
     }
+    return job;
+  };
+  /** Starts compiling every pass of `scene`; resolves when all are ready (throws a failed build's error). */
+  const prepare = async (scene: string): Promise<void> => {
+    await Promise.all(manifest.passes.map((p) => compile(p, scene)));
+    for (const p of manifest.passes) compile(p, scene); // rethrows a failure
+  };
+  /** Whether the passes this frame runs are compiled (starting those that are not). A pass
+   * its `when` turns off (the cone at the coarse levels) is compiled when it is first used. */
+  const ready = (scene: string, runs: (p: Pass) => boolean): boolean => {
+    let all = true;
+    for (const p of manifest.passes) {
+      if (!runs(p)) continue;
+      void compile(p, scene);
+      all &&= cache.has(p.per_scene ? `${p.name}:${scene}` : p.name);
+    }
+    return all;
+  };
+  const build = (p: Pass, scene?: string): Built => {
+    const b = cache.get(p.per_scene ? `${p.name}:${scene}` : p.name);
+    if (!b) throw new Error(`pipeline ${p.name} used before it was compiled`);
     return b;
   };
 
@@ -253,11 +295,17 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     return [ceilDiv(t.width, tile), ceilDiv(t.height, tile)];
   };
 
-  const encodePasses = (frame: ParamFrame, g: number[], t: Targets, level?: QualityLevel): GPUCommandEncoder => {
+  /** The Globals of a frame, packed: the server's, with the quality ladder's level applied
+   * (the page's own draws; a capture is the full quality the headless renderer draws, so the
+   * two stay comparable). The canvas size is set by `encodePasses`. */
+  const pack = (g: number[], level?: QualityLevel): void => {
     packed.set(g.slice(0, GLOBALS_FLOATS));
-    // The quality ladder's level (the page's own draws; a capture is the full quality the
-    // headless renderer draws, so the two stay comparable).
     if (level) applyLevel(packed, level);
+  };
+  /** Whether pass `p` runs for the packed Globals (its `when`). */
+  const runs = (p: Pass): boolean => !p.when || component(packed, p.when.globals, p.when.component) === 1;
+
+  const encodePasses = (frame: ParamFrame, t: Targets): GPUCommandEncoder => {
     // Only the canvas size is the page's own: resolution and the pixel angle (docs/render.md).
     packed[G.resolution + 0] = t.width;
     packed[G.resolution + 1] = t.height;
@@ -271,7 +319,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     const cp = enc.beginComputePass();
     const res = table(t);
     for (const p of manifest.passes) {
-      if (p.when && component(packed, p.when.globals, p.when.component) !== 1) continue;
+      if (!runs(p)) continue;
       const b = build(p, frame.scene);
       cp.setPipeline(b.pipeline);
       for (const i of iterations(p)) {
@@ -286,12 +334,17 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
   let inFlight = false;
   const r: Renderer = {
     lastGpuMs: 0,
+    framesDone: 0,
+    compiling: false,
     level: undefined,
     onFrameDone: undefined,
     draw(frame, g) {
       // One frame on the GPU at a time: a slow GPU draws fewer frames instead of queueing
       // them (a queue of frames is what froze the page: input waited behind it).
       if (inFlight) return false;
+      pack(g, r.level);
+      r.compiling = !ready(frame.scene, runs);
+      if (r.compiling) return false;
       const dpr = Math.min(window.devicePixelRatio || 1, 2);
       const w = Math.max(1, Math.floor(canvas.clientWidth * dpr * renderScale));
       const h = Math.max(1, Math.floor(canvas.clientHeight * dpr * renderScale));
@@ -300,7 +353,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
         canvas.height = h;
       }
       const t = ensureTargets(w, h);
-      const enc = encodePasses(frame, g, t, r.level);
+      const enc = encodePasses(frame, t);
       enc.copyTextureToTexture({ texture: t.ldr }, { texture: gpu.context.getCurrentTexture() }, [w, h]);
       const t0 = performance.now();
       device.queue.submit([enc.finish()]);
@@ -309,13 +362,16 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
         const done = performance.now();
         inFlight = false;
         r.lastGpuMs = done - t0;
+        r.framesDone++;
         r.onFrameDone?.(r.lastGpuMs, done);
       });
       return true;
     },
     async capture(frame, g, w, h) {
+      await prepare(frame.scene);
       const t = ensureTargets(w, h);
-      const enc = encodePasses(frame, g, t);
+      pack(g);
+      const enc = encodePasses(frame, t);
       const bpr = ceilDiv(w * 4, 256) * 256;
       const buf = device.createBuffer({ size: bpr * h, usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ });
       enc.copyTextureToBuffer({ texture: t.ldr }, { buffer: buf, bytesPerRow: bpr }, [w, h]);

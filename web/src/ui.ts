@@ -97,30 +97,59 @@ export function renderParams(scene: SceneDef, view: ParamsView, onChange: (name:
   );
 }
 
+// On a software GPU (SwiftShader) the browser composites the page on the CPU, and every DOM
+// write that changes nothing still costs a layout and a repaint of the bar: writing each
+// readout every animation frame cost the page 4 of its 17 frames per second (measured with
+// scripts/screenshots/page_rate.mjs). So each readout is written only when its text changes.
+const shown = new WeakMap<HTMLElement, string>();
+function setText(e: HTMLElement, text: string): void {
+  if (shown.get(e) === text) return;
+  shown.set(e, text);
+  e.textContent = text;
+}
+function setStyle(e: HTMLElement, key: 'opacity' | 'className' | 'value', v: string): void {
+  const k = `${key}:${v}`;
+  if (shown.get(e) === k) return;
+  shown.set(e, k);
+  if (key === 'opacity') e.style.opacity = v;
+  else if (key === 'className') e.className = v;
+  else (e as HTMLInputElement).value = v;
+}
+
 /** Live readouts from the frame on screen (values the rig resolved show in the panel). */
 export function updateReadouts(f: ParamFrame, duration: number, fps: number, lagMs: number, quality = ''): void {
-  el.bpm.textContent = f.beat.bpm ? f.beat.bpm.toFixed(1) : '–';
-  el.beatDot.style.opacity = String(0.15 + 0.85 * f.beat.pulse);
-  el.mood.textContent = f.mood.label === 'unknown' ? 'mood …' : `${f.mood.label} · E ${f.mood.energy.toFixed(2)} V ${f.mood.valence.toFixed(2)}`;
-  el.mood.className = `badge mood-${f.mood.label}`;
-  el.stats.textContent = `${fps.toFixed(0)} fps${quality ? ` · ${quality}` : ''} · lag ${lagMs.toFixed(0)} ms`;
-  el.clock.textContent = `${fmt(el.audio.currentTime)} / ${fmt(duration || 0)}`;
-  if (duration > 0 && document.activeElement !== el.seek) el.seek.value = String(el.audio.currentTime / duration);
+  setText(el.bpm, f.beat.bpm ? f.beat.bpm.toFixed(1) : '–');
+  // 16 steps of brightness are as many as the eye follows on a 10 px dot.
+  setStyle(el.beatDot, 'opacity', (0.15 + 0.85 * Math.round(f.beat.pulse * 16) / 16).toFixed(3));
+  setText(el.mood, f.mood.label === 'unknown' ? 'mood …' : `${f.mood.label} · E ${f.mood.energy.toFixed(2)} V ${f.mood.valence.toFixed(2)}`);
+  setStyle(el.mood, 'className', `badge mood-${f.mood.label}`);
+  setText(el.stats, `${fps.toFixed(0)} fps${quality ? ` · ${quality}` : ''} · lag ${lagMs.toFixed(0)} ms`);
+  setText(el.clock, `${fmt(el.audio.currentTime)} / ${fmt(duration || 0)}`);
+  // The seek bar moves by its own 0.1% steps: a 4-minute song moves it every 0.24 s.
+  if (duration > 0 && document.activeElement !== el.seek) setStyle(el.seek, 'value', (el.audio.currentTime / duration).toFixed(3));
+  if (el.panel.hidden) return;
   for (const wrap of el.params.children) {
     const name = (wrap as HTMLElement).dataset.param;
     const auto = wrap.querySelector('input[type=checkbox]') as HTMLInputElement | null;
     if (name && auto?.checked && name in f.params) {
-      (wrap.querySelector('input[type=range]') as HTMLInputElement).value = String(f.params[name]);
-      (wrap.querySelector('output') as HTMLOutputElement).textContent = f.params[name].toFixed(3);
+      setStyle(wrap.querySelector('input[type=range]') as HTMLInputElement, 'value', String(f.params[name]));
+      setText(wrap.querySelector('output') as HTMLOutputElement, f.params[name].toFixed(3));
     }
   }
 }
 
-/** The spectrum overlay: 64 bars from the frame's bands. */
+let spectrumOf: ParamFrame | undefined;
+/** The spectrum overlay: 64 bars from the frame's bands, redrawn only for a new frame. The
+ * canvas is resized only when its box changes (each resize reallocates and clears it). */
 export function drawSpectrum(f: ParamFrame): void {
+  if (f === spectrumOf) return;
+  spectrumOf = f;
   const c = el.spectrum;
-  const w = (c.width = c.clientWidth);
-  const h = (c.height = c.clientHeight);
+  if (c.width !== c.clientWidth || c.height !== c.clientHeight) {
+    c.width = c.clientWidth;
+    c.height = c.clientHeight;
+  }
+  const { width: w, height: h } = c;
   const g = c.getContext('2d');
   if (!g || !f.bands.length) return;
   g.clearRect(0, 0, w, h);

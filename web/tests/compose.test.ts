@@ -14,10 +14,14 @@ describe('shader composition', () => {
     const { composeWgsl } = await import('../src/renderer');
     for (const pass of manifest.passes) {
       for (const scene of pass.per_scene ? catalog.scenes : [undefined]) {
-        const wgsl = composeWgsl(pass as never, scene?.file);
-        const expected = pass.files.map((f) => readFileSync(resolve(shaders, f === manifest.scene_slot ? scene!.file : f), 'utf8')).join('\n');
-        expect(wgsl).toBe(expected);
+        const read = (f: string) => readFileSync(resolve(shaders, f === manifest.scene_slot ? scene!.file : f), 'utf8');
+        const wgsl = composeWgsl(pass as never, scene?.file, true);
+        expect(wgsl).toBe(pass.files.map(read).join('\n'));
         expect(wgsl).toContain(`fn ${pass.entry}`);
+        // What the page draws with: the counters' file replaced by their no-op twin.
+        const off = composeWgsl(pass as never, scene?.file);
+        expect(off).toBe(pass.files.map((f) => read(f === manifest.stats_off.file ? manifest.stats_off.with : f)).join('\n'));
+        if (pass.files.includes(manifest.stats_off.file)) expect(off).not.toContain('workgroupBarrier');
       }
     }
   });

@@ -2,7 +2,7 @@
 // rate quickly on a slow GPU, climb on a fast one, and not flicker at a boundary.
 import { describe, expect, it } from 'vitest';
 import { G, GLOBALS_FLOATS } from '../src/generated/globals';
-import { LADDER, MEDIUM, QualityController, applyLevel, type Level } from '../src/quality';
+import { LADDER, QualityController, applyLevel, type Level } from '../src/quality';
 
 /** A GPU whose frame costs `mediumMs` at the medium level, scaling with pixels and steps. */
 const gpu = (mediumMs: number) => (l: Level) => {
@@ -34,12 +34,54 @@ describe('quality controller', () => {
     expect(1000 / cost(LADDER[at5.index])).toBeGreaterThanOrEqual(20);
   });
 
-  it('on a fast GPU climbs from medium to the finest level and stays there', () => {
+  it('on a fast GPU climbs from the coarsest level to the finest within 3 s and stays there', () => {
     const c = new QualityController({ target: 60 });
+    expect(c.index).toBe(LADDER.length - 1);
     const trace = run(c, gpu(2), 30);
     expect(trace[trace.length - 1].index).toBe(0);
+    expect(trace.find((p) => p.t >= 3000)!.index).toBe(0);
     const changes = trace.filter((p, i) => i > 0 && p.index !== trace[i - 1].index).length;
-    expect(changes).toBe(MEDIUM);
+    expect(changes).toBeLessThanOrEqual(LADDER.length - 1);
+  });
+
+  // A software adapter as measured on SwiftShader at 960x540 (scripts/screenshots/page_rate.mjs):
+  // compositing the page costs about 30 ms a frame whatever is drawn, and a pixel about 5 us
+  // at the coarsest level.
+  const software = (c: QualityController) => () => 30 + 960 * 540 * c.scale ** 2 * 0.005;
+
+  it('on a software adapter trims the scale below the coarsest level to hold >= 20 fps within 5 s, not to the floor', () => {
+    const c = new QualityController({ target: 60 });
+    let now = 0;
+    const fpsAt: number[] = [];
+    while (now < 10_000) {
+      const ms = software(c)();
+      now += ms;
+      c.frame(now, ms);
+      if (now >= 5000) fpsAt.push(1000 / software(c)());
+    }
+    expect(Math.min(...fpsAt)).toBeGreaterThanOrEqual(20);
+    expect(c.index).toBe(LADDER.length - 1);
+    expect(c.scale).toBeLessThan(LADDER[LADDER.length - 1].scale);
+    expect(c.scale).toBeGreaterThan(c.opts.minScale);
+  });
+
+  it('does not shrink the picture for a target the GPU cannot reach at any size', () => {
+    // 30 ms to composite, pixels nearly free: 33 fps at the coarsest level, never 60.
+    const c = new QualityController({ target: 60 });
+    run(c, () => 30 + 960 * 540 * c.scale ** 2 * 0.00001, 20);
+    expect(c.index).toBe(LADDER.length - 1);
+    expect(c.trim).toBe(1);
+  });
+
+  it('frames held back while pipelines compile do not count as a slow GPU', () => {
+    const c = new QualityController({ target: 60 });
+    run(c, gpu(2), 10);
+    expect(c.index).toBe(0);
+    // a scene switch: 4 s of compiling, during which the page restarts the window each frame
+    for (let t = 10_000; t < 14_000; t += 16) c.restart();
+    c.frame(14_000, 2);
+    c.frame(14_016, 2);
+    expect(c.index).toBe(0);
   });
 
   it('does not flicker at a boundary: at most one change every few seconds', () => {

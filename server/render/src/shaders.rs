@@ -22,6 +22,7 @@ pub const FILES: &[(&str, &str)] = &[
     ("passes/cone.wgsl", include_str!("../../../shaders/passes/cone.wgsl")),
     ("passes/march.wgsl", include_str!("../../../shaders/passes/march.wgsl")),
     ("passes/stats.wgsl", include_str!("../../../shaders/passes/stats.wgsl")),
+    ("passes/stats_off.wgsl", include_str!("../../../shaders/passes/stats_off.wgsl")),
     ("post/bloom_down.wgsl", include_str!("../../../shaders/post/bloom_down.wgsl")),
     ("post/bloom_up.wgsl", include_str!("../../../shaders/post/bloom_up.wgsl")),
     ("post/sample.wgsl", include_str!("../../../shaders/post/sample.wgsl")),
@@ -45,10 +46,20 @@ pub const FILES: &[(&str, &str)] = &[
 pub struct Manifest {
     pub version: u32,
     pub scene_slot: String,
+    pub stats_off: StatsOff,
     pub bloom_levels: u32,
     pub resources: BTreeMap<String, ResourceDef>,
     pub passes: Vec<PassDef>,
     pub tools: Vec<PassDef>,
+}
+
+/// The manifest's `stats_off`: the file that replaces the counters' file in a renderer that
+/// never reads the stats buffer (the page; [`compose_without_stats`]).
+#[derive(Debug, Clone, Deserialize)]
+pub struct StatsOff {
+    pub file: String,
+    #[serde(rename = "with")]
+    pub with_file: String,
 }
 
 /// One entry of the manifest's `resources` (the sizes, usages and notes beyond these are
@@ -277,9 +288,21 @@ fn shader_dir_override() -> Option<std::path::PathBuf> {
 /// The WGSL of `pass` for `scene` (required for per-scene passes): the manifest's files in
 /// order, the scene slot replaced by the scene's file, each preceded by a marker comment.
 pub fn compose(pass: &PassDef, scene: Option<&SceneDef>) -> Result<String> {
-    let slot = &manifest().scene_slot;
+    compose_files(pass, scene, true)
+}
+
+/// The WGSL of `pass` as the page composes it: the counters' file replaced by the manifest's
+/// `stats_off` file (the same functions, counting nothing). The tests validate it too.
+pub fn compose_without_stats(pass: &PassDef, scene: Option<&SceneDef>) -> Result<String> {
+    compose_files(pass, scene, false)
+}
+
+fn compose_files(pass: &PassDef, scene: Option<&SceneDef>, stats: bool) -> Result<String> {
+    let m = manifest();
+    let slot = &m.scene_slot;
     let mut out = String::new();
     for f in &pass.files {
+        let f = if !stats && *f == m.stats_off.file { &m.stats_off.with_file } else { f };
         let path = if f == slot {
             match scene {
                 Some(s) => s.file.as_str(),

@@ -4,17 +4,20 @@
 //! module declares; each scene's P_* constants match its catalog parameter order.
 
 use naga::valid::{Capabilities, ValidationFlags, Validator};
-use raybeat_render::shaders::{compose, manifest, PassDef, FILES};
+use raybeat_render::shaders::{compose, compose_without_stats, manifest, PassDef, FILES};
 use raybeat_render::uniforms::{FIELDS, GLOBALS_SIZE};
 use raybeat_core::scene::{catalog, SceneDef};
 
 fn parse_and_validate(pass: &PassDef, scene: Option<&SceneDef>) -> naga::Module {
-    let label = format!("{} / {}", pass.name, scene.map(|s| s.name.as_str()).unwrap_or("-"));
-    let src = compose(pass, scene).unwrap();
-    let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(&src)));
+    validate_source(pass, scene, &compose(pass, scene).unwrap(), "")
+}
+
+fn validate_source(pass: &PassDef, scene: Option<&SceneDef>, src: &str, variant: &str) -> naga::Module {
+    let label = format!("{} / {}{variant}", pass.name, scene.map(|s| s.name.as_str()).unwrap_or("-"));
+    let module = naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(src)));
     Validator::new(ValidationFlags::all(), Capabilities::empty())
         .validate(&module)
-        .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(&src)));
+        .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(src)));
     assert!(module.entry_points.iter().any(|e| e.name == pass.entry), "{label}: no entry point {}", pass.entry);
     module
 }
@@ -41,6 +44,28 @@ fn every_pass_of_every_scene_composes_and_validates_with_naga() {
     for (pass, scene) in all {
         parse_and_validate(pass, scene);
     }
+}
+
+/// The page's variant (manifest `stats_off`): every pass that counts composes with the no-op
+/// counters instead, validates, keeps its entry point and bindings, and holds no barrier or
+/// atomic (what made it slow on SwiftShader).
+#[test]
+fn every_pass_composed_without_stats_validates_and_counts_nothing() {
+    let off = &manifest().stats_off;
+    let mut replaced = 0;
+    for (pass, scene) in each_pass() {
+        let src = compose_without_stats(pass, scene).unwrap();
+        let module = validate_source(pass, scene, &src, " without stats");
+        if !pass.files.contains(&off.file) {
+            assert_eq!(src, compose(pass, scene).unwrap(), "{}: a pass without the counters composes the same", pass.name);
+            continue;
+        }
+        replaced += 1;
+        assert!(src.contains(&format!("// ---- shaders/{} ----", off.with_file)) && !src.contains(&format!("// ---- shaders/{} ----", off.file)), "{}", pass.name);
+        assert!(!src.contains("workgroupBarrier") && !src.contains("atomicAdd"), "{}: the page's variant still synchronises", pass.name);
+        assert!(module.global_variables.iter().any(|(_, v)| v.name.as_deref() == Some("stats")), "{}: the stats binding stays declared", pass.name);
+    }
+    assert!(replaced >= 3 * 9, "cone, march and aa of every scene count: {replaced}");
 }
 
 #[test]
