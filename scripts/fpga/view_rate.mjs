@@ -4,7 +4,7 @@
 // | WebGPU scene | sizes | boards | frames drawn/s | view fps (median) | lag s (median) | |lag| max | /api/ws frames/s |
 //
 //   npm run build && cargo build --release --bin raybeat
-//   node scripts/fpga/view_rate.mjs [--scene synthwave|lattice] [--boards K] [--size 320x240] [--seconds 20]
+//   node scripts/fpga/view_rate.mjs [--scene synthwave|lattice] [--boards K] [--size 320x240] [--seconds 20] [--webgpu-fps N]
 //
 // --scene is the page's WebGPU scene: synthwave (default) puts the box beside it, lattice
 // its FPGA twin (crosses). Without --size the page's controller picks the size. The server's data folder is
@@ -16,6 +16,9 @@ const boards = arg('--boards', '');
 const size = arg('--size', '');
 const seconds = Number(arg('--seconds', '20'));
 const scene = arg('--scene', 'synthwave');
+// --webgpu-fps N caps the WebGPU view's draws (0: none at all), to see what it costs the
+// FPGA view on a software adapter, where both share the CPU.
+const webgpuFps = arg('--webgpu-fps', '');
 const bin = join(root, 'target/release/raybeat');
 const extra = boards ? ['--fpga-boards', boards] : [];
 const { server, base } = await startServer(bin, extra, join(root, 'target/fpga-view-data'));
@@ -33,6 +36,19 @@ try {
     (window).raybeat.selectSong('demo', true);
   });
   await page.waitForFunction(() => (window).raybeat.player.audio.currentTime > 0.5, null, { timeout: 30000 });
+  if (webgpuFps !== '') {
+    await page.evaluate((fps) => {
+      const r = window.raybeat.renderer;
+      const draw = r.draw.bind(r);
+      let last = -1e9;
+      r.draw = (f, g) => {
+        const now = performance.now();
+        if (fps <= 0 || now - last < 1000 / fps) return false;
+        last = now;
+        return draw(f, g);
+      };
+    }, Number(webgpuFps));
+  }
   await page.click('#fpga');
   // the model is built on first use
   await page.waitForFunction(() => (window).raybeat.fpga?.framesDrawn > 0, null, { timeout: 400000, polling: 500 });
