@@ -2,7 +2,8 @@
 // pixel centre; here a pixel whose tone-mapped luminance or primary hit distance differs
 // from one of its 4 neighbours by more than the thresholds (an edge, a silhouette, fine
 // detail) traces globals.aa.x - 1 more rays spread over the pixel and stores the mean
-// (a box filter). Other pixels, and every pixel with AA off (aa.x = 1), are copied. With a
+// (a box filter). Other pixels are copied. With AA off (aa.x = 1, aa.w = 0) this pass does not
+// run at all: passes/aa_copy.wgsl, a small module, copies instead. With a
 // negative contrast threshold every pixel is supersampled: the converged reference.
 // Alpha stays the centre ray's hit distance, so what reads it (bloom, tests) sees the
 // same hits with AA on or off.

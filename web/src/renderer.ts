@@ -27,7 +27,7 @@ interface Pass {
   files: string[];
   entry: string;
   workgroup: [number, number, number];
-  when?: { globals: string; component: number };
+  when?: { globals: string; component: number; equals?: number };
   repeat?: { over: string; from: number; order: 'ascending' | 'descending' };
   dispatch: { size_of: ResourceRef } | { given: string };
   bindings: Binding[];
@@ -303,7 +303,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     if (level) applyLevel(packed, level);
   };
   /** Whether pass `p` runs for the packed Globals (its `when`). */
-  const runs = (p: Pass): boolean => !p.when || component(packed, p.when.globals, p.when.component) === 1;
+  const runs = (p: Pass): boolean => !p.when || component(packed, p.when.globals, p.when.component) === (p.when.equals ?? 1);
 
   const encodePasses = (frame: ParamFrame, t: Targets): GPUCommandEncoder => {
     // Only the canvas size is the page's own: resolution and the pixel angle (docs/render.md).

@@ -37,7 +37,7 @@ describe('manifest bindings', () => {
     let plan = '';
     for (const p of manifestPasses()) {
       for (const i of iterations(p)) {
-        plan += p.name + (i === undefined ? '' : ` i=${i}`) + (p.when ? ` when ${p.when.globals}[${p.when.component}]` : '') + ':';
+        plan += p.name + (i === undefined ? '' : ` i=${i}`) + (p.when ? ` when ${p.when.globals}[${p.when.component}]${(p.when.equals ?? 1) !== 1 ? `=${p.when.equals}` : ''}` : '') + ':';
         for (const b of p.bindings) plan += ` @${b.binding} ${b.name}=${name(b.resource, i)}`;
         const dispatch = 'size_of' in p.dispatch ? `size_of ${name(p.dispatch.size_of, i)}` : `given ${p.dispatch.given}`;
         plan += `; dispatch ${dispatch}; workgroup ${p.workgroup.join('x')}\n`;

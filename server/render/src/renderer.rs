@@ -474,7 +474,7 @@ impl Renderer {
             let mut cp = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("frame"), timestamp_writes: None });
             for ((pass, key), steps) in m.passes.iter().zip(&keys).zip(&t.steps) {
                 if let Some(w) = &pass.when {
-                    if globals.component(&w.globals, w.component)? != 1.0 {
+                    if globals.component(&w.globals, w.component)? != w.equals {
                         continue;
                     }
                 }

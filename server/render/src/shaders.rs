@@ -19,6 +19,7 @@ pub const FILES: &[(&str, &str)] = &[
     ("march/map.wgsl", include_str!("../../../shaders/march/map.wgsl")),
     ("march/marcher.wgsl", include_str!("../../../shaders/march/marcher.wgsl")),
     ("passes/aa.wgsl", include_str!("../../../shaders/passes/aa.wgsl")),
+    ("passes/aa_copy.wgsl", include_str!("../../../shaders/passes/aa_copy.wgsl")),
     ("passes/cone.wgsl", include_str!("../../../shaders/passes/cone.wgsl")),
     ("passes/march.wgsl", include_str!("../../../shaders/passes/march.wgsl")),
     ("passes/stats.wgsl", include_str!("../../../shaders/passes/stats.wgsl")),
@@ -108,6 +109,15 @@ pub struct When {
     /// A Globals field name (`uniforms::FIELDS`).
     pub globals: String,
     pub component: usize,
+    /// The value the component must have for the pass to run (1 when absent).
+    #[serde(default = "When::one")]
+    pub equals: f32,
+}
+
+impl When {
+    fn one() -> f32 {
+        1.0
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

@@ -201,6 +201,9 @@ fn bind_plan() -> String {
             }
             if let Some(w) = &pass.when {
                 out.push_str(&format!(" when {}[{}]", w.globals, w.component));
+                if w.equals != 1.0 {
+                    out.push_str(&format!("={}", w.equals));
+                }
             }
             out.push(':');
             for b in &pass.bindings {
