@@ -231,8 +231,15 @@ const loop = (now: number) => {
   if (d) {
     const frame = d.frame;
     if (renderer) {
-      renderer.draw(frame, d.globals);
-      if (renderer.compiling) quality.restart();
+      try {
+        renderer.draw(frame, d.globals);
+        if (renderer.compiling) quality.restart();
+      } catch (e) {
+        // A pipeline that failed to compile: say so and keep the rest of the page running
+        // (the loop below must go on: audio, readouts, the FPGA view).
+        showGpuError(e instanceof Error ? e.message : String(e));
+        renderer = undefined;
+      }
     } else fpsCount++;
     drawSpectrum(frame);
     if (now - fpsSince > 1000) {
