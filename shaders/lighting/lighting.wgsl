@@ -1,6 +1,15 @@
 // Lighting: soft shadows, ambient occlusion, Blinn-Phong for two lights, emission, distance
 // fog, glow from near misses, and reflections up to N bounces blended by reflectivity.
 
+// Pipeline constants: a renderer that knows a feature is off for every frame a pipeline will
+// draw (the page's coarse quality levels) compiles it without that code. Same image as the
+// Globals switch turning it off; on SwiftShader the march module compiled in 1.4-2.0 s with
+// all three off against 2.5-2.7 s (the page's first frame waits for it). Headless keeps the
+// defaults, and the Globals switches (shading.x/y/z) decide per frame as before.
+override SHADOWS_ON: bool = true;
+override AO_ON: bool = true;
+override REFLECTIONS_ON: bool = true;
+
 // Soft shadow towards a directional light: penumbra from the smallest d/t ratio along the
 // shadow ray (k = softness, larger = harder), with the triangulated estimate that avoids
 // banding. Steps are scaled like the primary march, clamped to [0.01, cost.w] (the upper
@@ -85,7 +94,7 @@ fn light_term(p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material, light: vec4
         return vec3<f32>(0.0);
     }
     var sh = 1.0;
-    if (shadows && !headlight && globals.shading.y > 0.5) {
+    if (SHADOWS_ON && shadows && !headlight && globals.shading.y > 0.5) {
         g_category = STAT_SHADOW;
         sh = soft_shadow(p + n * 0.01, l, 0.02, 20.0, globals.shading.w);
     }
@@ -97,7 +106,7 @@ fn light_term(p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Material, light: vec4
 // Direct lighting of one surface point (no reflections).
 fn shade_point(p: vec3<f32>, n: vec3<f32>, rd: vec3<f32>, m: Material, shadows: bool, with_ao: bool) -> vec3<f32> {
     var ao = 1.0;
-    if (with_ao && globals.shading.z > 0.5) {
+    if (AO_ON && with_ao && globals.shading.z > 0.5) {
         let saved = g_category;
         g_category = STAT_AO;
         ao = ambient_occlusion(p, n);
@@ -166,7 +175,7 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     var weight = m.reflectivity;
     var rd = ray.dir;
     var travelled = h.t;
-    let bounces = u32(globals.shading.x);
+    let bounces = select(0u, u32(globals.shading.x), REFLECTIONS_ON);
     var acc = col;
     var throughput = 1.0;
     // A bounce is traced only off a surface that reflects more than globals.reflect.x, with

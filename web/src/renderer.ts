@@ -176,8 +176,15 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
   // the previous scene's image) and reports `compiling`; `capture` waits for them.
   const pending = new Map<string, Promise<void>>();
   const failed = new Map<string, unknown>();
-  const compile = (p: Pass, scene?: string): Promise<void> => {
-    const key = p.per_scene ? `${p.name}:${scene}` : p.name;
+  /** The pipeline constants of lighting/lighting.wgsl for a level: a feature the level turns
+   * off is compiled out (no level: the full module, as headless compiles it). */
+  const variant = (level?: QualityLevel): Record<string, number> =>
+    level ? { SHADOWS_ON: Number(level.shadows), AO_ON: Number(level.ao), REFLECTIONS_ON: Number(level.reflections > 0) } : { SHADOWS_ON: 1, AO_ON: 1, REFLECTIONS_ON: 1 };
+  const lit = (p: Pass) => p.files.includes('lighting/lighting.wgsl');
+  const keyOf = (p: Pass, scene: string | undefined, level?: QualityLevel): string =>
+    (p.per_scene ? `${p.name}:${scene}` : p.name) + (lit(p) ? `:${Object.values(variant(level)).join('')}` : '');
+  const compile = (p: Pass, scene?: string, level?: QualityLevel): Promise<void> => {
+    const key = keyOf(p, scene, level);
     if (failed.has(key)) throw failed.get(key);
     if (cache.has(key)) return Promise.resolve();
     let job = pending.get(key);
@@ -186,8 +193,9 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
       if (p.per_scene && !file) throw new Error(`scene '${scene}' is not in the catalog`);
       const module = device.createShaderModule({ label: key, code: composeWgsl(p, file) });
       const layout = device.createBindGroupLayout({ label: key, entries: p.bindings.map(layoutEntry) });
+      const constants = lit(p) ? variant(level) : undefined;
       job = device
-        .createComputePipelineAsync({ label: key, layout: device.createPipelineLayout({ bindGroupLayouts: [layout] }), compute: { module, entryPoint: p.entry } })
+        .createComputePipelineAsync({ label: key, layout: device.createPipelineLayout({ bindGroupLayouts: [layout] }), compute: { module, entryPoint: p.entry, ...(constants ? { constants } : {}) } })
         .then(
           (pipeline) => void cache.set(key, { pipeline, layout }),
           (e: unknown) => void failed.set(key, e),
@@ -197,24 +205,25 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     }
     return job;
   };
-  /** Starts compiling every pass of `scene`; resolves when all are ready (throws a failed build's error). */
+  /** Starts compiling every pass of `scene` at full quality; resolves when all are ready (throws a failed build's error). */
   const prepare = async (scene: string): Promise<void> => {
     await Promise.all(manifest.passes.map((p) => compile(p, scene)));
     for (const p of manifest.passes) compile(p, scene); // rethrows a failure
   };
-  /** Whether the passes this frame runs are compiled (starting those that are not). A pass
-   * its `when` turns off (the cone at the coarse levels) is compiled when it is first used. */
-  const ready = (scene: string, runs: (p: Pass) => boolean): boolean => {
+  /** Whether the passes this frame runs are compiled for `level` (starting those that are
+   * not). A pass its `when` turns off (the cone at the coarse levels) is compiled when it is
+   * first used. */
+  const ready = (scene: string, runs: (p: Pass) => boolean, level?: QualityLevel): boolean => {
     let all = true;
     for (const p of manifest.passes) {
       if (!runs(p)) continue;
-      void compile(p, scene);
-      all &&= cache.has(p.per_scene ? `${p.name}:${scene}` : p.name);
+      void compile(p, scene, level);
+      all &&= cache.has(keyOf(p, scene, level));
     }
     return all;
   };
-  const build = (p: Pass, scene?: string): Built => {
-    const b = cache.get(p.per_scene ? `${p.name}:${scene}` : p.name);
+  const build = (p: Pass, scene: string, level?: QualityLevel): Built => {
+    const b = cache.get(keyOf(p, scene, level));
     if (!b) throw new Error(`pipeline ${p.name} used before it was compiled`);
     return b;
   };
@@ -305,7 +314,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
   /** Whether pass `p` runs for the packed Globals (its `when`). */
   const runs = (p: Pass): boolean => !p.when || component(packed, p.when.globals, p.when.component) === (p.when.equals ?? 1);
 
-  const encodePasses = (frame: ParamFrame, t: Targets): GPUCommandEncoder => {
+  const encodePasses = (frame: ParamFrame, t: Targets, level?: QualityLevel): GPUCommandEncoder => {
     // Only the canvas size is the page's own: resolution and the pixel angle (docs/render.md).
     packed[G.resolution + 0] = t.width;
     packed[G.resolution + 1] = t.height;
@@ -320,7 +329,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     const res = table(t);
     for (const p of manifest.passes) {
       if (!runs(p)) continue;
-      const b = build(p, frame.scene);
+      const b = build(p, frame.scene, level);
       cp.setPipeline(b.pipeline);
       for (const i of iterations(p)) {
         cp.setBindGroup(0, bindGroup(p, b.layout, res, i));
@@ -343,7 +352,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
       // them (a queue of frames is what froze the page: input waited behind it).
       if (inFlight) return false;
       pack(g, r.level);
-      r.compiling = !ready(frame.scene, runs);
+      r.compiling = !ready(frame.scene, runs, r.level);
       if (r.compiling) return false;
       const dpr = Math.min(window.devicePixelRatio || 1, 2);
       const w = Math.max(1, Math.floor(canvas.clientWidth * dpr * renderScale));
@@ -353,7 +362,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
         canvas.height = h;
       }
       const t = ensureTargets(w, h);
-      const enc = encodePasses(frame, t);
+      const enc = encodePasses(frame, t, r.level);
       enc.copyTextureToTexture({ texture: t.ldr }, { texture: gpu.context.getCurrentTexture() }, [w, h]);
       const t0 = performance.now();
       device.queue.submit([enc.finish()]);
