@@ -167,7 +167,9 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
   const { device } = gpu;
   const cache = new Map<string, Built>();
   const globals = device.createBuffer({ size: GLOBALS_SIZE, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
-  const stats = device.createBuffer({ size: manifest.resources.stats.size as number, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST });
+  // Bound (the layouts declare it) but never written or read: the page composes its passes
+  // without the counters (manifest stats_off), so it is not zeroed each frame either.
+  const stats = device.createBuffer({ size: manifest.resources.stats.size as number, usage: GPUBufferUsage.STORAGE });
   const packed = new Float32Array(GLOBALS_FLOATS);
 
   // Pipelines are compiled asynchronously: on a software adapter a scene's passes take
@@ -323,7 +325,6 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     // cam_up.w = 2 tan(fov/2) / height; cam_eye.w = tan(fov/2)
     packed[G.cam_up + 3] = (2 * packed[G.cam_eye + 3]) / t.height;
     device.queue.writeBuffer(globals, 0, packed);
-    device.queue.writeBuffer(stats, 0, new Uint32Array((manifest.resources.stats.size as number) / 4));
     const enc = device.createCommandEncoder();
     const cp = enc.beginComputePass();
     const res = table(t);

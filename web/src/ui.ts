@@ -97,42 +97,38 @@ export function renderParams(scene: SceneDef, view: ParamsView, onChange: (name:
   );
 }
 
-// On a software GPU (SwiftShader) the browser composites the page on the CPU, and every DOM
-// write that changes nothing still costs a layout and a repaint of the bar: writing each
-// readout every animation frame cost the page 4 of its 17 frames per second (measured with
-// scripts/screenshots/page_rate.mjs). So each readout is written only when its text changes.
-const shown = new WeakMap<HTMLElement, string>();
+// On a software GPU (SwiftShader) the browser composites the page on the CPU, and a DOM
+// write that changes nothing still invalidates layout and repaints the bar (hiding the bar
+// altogether raised the page from 13 to 17 fps, scripts/screenshots/page_rate.mjs). So each
+// readout is written only when it differs from what the element shows. The element itself is
+// compared, not a copy of the last write: a slider the user dragged shows the user's value.
 function setText(e: HTMLElement, text: string): void {
-  if (shown.get(e) === text) return;
-  shown.set(e, text);
-  e.textContent = text;
+  if (e.textContent !== text) e.textContent = text;
 }
-function setStyle(e: HTMLElement, key: 'opacity' | 'className' | 'value', v: string): void {
-  const k = `${key}:${v}`;
-  if (shown.get(e) === k) return;
-  shown.set(e, k);
-  if (key === 'opacity') e.style.opacity = v;
-  else if (key === 'className') e.className = v;
-  else (e as HTMLInputElement).value = v;
+function setValue(e: HTMLInputElement, v: number): void {
+  if (Number(e.value) !== v) e.value = String(v);
 }
 
 /** Live readouts from the frame on screen (values the rig resolved show in the panel). */
 export function updateReadouts(f: ParamFrame, duration: number, fps: number, lagMs: number, quality = ''): void {
   setText(el.bpm, f.beat.bpm ? f.beat.bpm.toFixed(1) : '–');
   // 16 steps of brightness are as many as the eye follows on a 10 px dot.
-  setStyle(el.beatDot, 'opacity', (0.15 + 0.85 * Math.round(f.beat.pulse * 16) / 16).toFixed(3));
+  const dot = (0.15 + 0.85 * Math.round(f.beat.pulse * 16) / 16).toFixed(3);
+  if (el.beatDot.style.opacity !== dot) el.beatDot.style.opacity = dot;
   setText(el.mood, f.mood.label === 'unknown' ? 'mood …' : `${f.mood.label} · E ${f.mood.energy.toFixed(2)} V ${f.mood.valence.toFixed(2)}`);
-  setStyle(el.mood, 'className', `badge mood-${f.mood.label}`);
+  const mood = `badge mood-${f.mood.label}`;
+  if (el.mood.className !== mood) el.mood.className = mood;
   setText(el.stats, `${fps.toFixed(0)} fps${quality ? ` · ${quality}` : ''} · lag ${lagMs.toFixed(0)} ms`);
   setText(el.clock, `${fmt(el.audio.currentTime)} / ${fmt(duration || 0)}`);
-  // The seek bar moves by its own 0.1% steps: a 4-minute song moves it every 0.24 s.
-  if (duration > 0 && document.activeElement !== el.seek) setStyle(el.seek, 'value', (el.audio.currentTime / duration).toFixed(3));
+  // The seek bar moves in its own steps of 0.01 (index.html): rounded to them, it is written
+  // when it moves, a 4-minute song every 2.4 s.
+  if (duration > 0 && document.activeElement !== el.seek) setValue(el.seek, Math.round((el.audio.currentTime / duration) * 100) / 100);
   if (el.panel.hidden) return;
   for (const wrap of el.params.children) {
     const name = (wrap as HTMLElement).dataset.param;
     const auto = wrap.querySelector('input[type=checkbox]') as HTMLInputElement | null;
     if (name && auto?.checked && name in f.params) {
-      setStyle(wrap.querySelector('input[type=range]') as HTMLInputElement, 'value', String(f.params[name]));
+      setValue(wrap.querySelector('input[type=range]') as HTMLInputElement, f.params[name]);
       setText(wrap.querySelector('output') as HTMLOutputElement, f.params[name].toFixed(3));
     }
   }
