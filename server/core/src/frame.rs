@@ -50,7 +50,7 @@ pub struct Beat {
     pub confidence: f32,
     /// Position inside the current beat, 0..1 (0 = on the beat).
     pub phase: f32,
-    /// Position inside the current 4/4 bar, 0..1.
+    /// Position inside the current bar, 0..1 (a bar is the tracked metre's 2, 3 or 4 beats).
     pub bar_phase: f32,
     /// Index of the current beat since the start of tracking (-1 before the first beat).
     pub index: i64,

@@ -3,6 +3,7 @@ mod cli;
 mod decode;
 mod harmony;
 mod memory;
+mod metre;
 mod monotonic;
 mod onsets;
 mod real_music;

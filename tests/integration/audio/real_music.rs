@@ -119,11 +119,12 @@ fn rendered_midi_songs_score_against_their_midi_ground_truth() {
     // pin this version; a regression fails.
     assert!(mean(&onset_fs) >= 0.85, "mean onset F {}", mean(&onset_fs));
     assert!(at_target >= 9, "beat F >= 0.95 on only {at_target} songs: {beat_fs:?}");
-    // Downbeats: counting bars from the first tracked beat (the previous version) scored a
-    // mean downbeat F of 0.10 here; the harmonic-change estimate reaches 0.45 (4 songs
-    // above 0.79, docs/analysis.md). Pinned below that.
+    // Downbeats: counting bars from the first tracked beat (the first version) scored a mean
+    // downbeat F of 0.10 here; the whole-spectrum change at the bar line 0.45-0.64; the
+    // chroma change with the low accent and the 2/3/4 metre choice (audio/downbeat.rs,
+    // session 19) 0.763. Pinned below that.
     println!("mean downbeat F {:.3}", mean(&downbeat_fs));
-    assert!(mean(&downbeat_fs) >= 0.4, "mean downbeat F {}", mean(&downbeat_fs));
+    assert!(mean(&downbeat_fs) >= 0.7, "mean downbeat F {}", mean(&downbeat_fs));
     let aml_ok = amlts.iter().filter(|a| **a >= 0.9).count();
     assert!(aml_ok >= 9, "AMLt >= 0.9 on only {aml_ok} songs: {amlts:?}");
 }

@@ -45,7 +45,7 @@ confidence: number,
  */
 phase: number,
 /**
- * Position inside the current 4/4 bar, 0..1.
+ * Position inside the current bar, 0..1 (a bar is the tracked metre's 2, 3 or 4 beats).
  */
 bar_phase: number,
 /**

@@ -128,6 +128,11 @@ impl AnalyzerConfig {
         if !(ratio_ok(h.contrast) && ratio_ok(h.release) && ratio_ok(h.long_contrast) && (2..=64).contains(&h.beats) && (h.beats..=64).contains(&h.long_beats) && h.min_change.is_finite() && (0.0..=1.0).contains(&h.min_wins)) {
             return Err(Error::bad_input("harmony", "needs contrast, release and long_contrast >= 1, 2 <= beats <= long_beats <= 64, finite min_change, 0 <= min_wins <= 1"));
         }
+        let d = &self.downbeat;
+        let weights = [d.memory_bars, d.harmony_weight, d.chroma_weight, d.chroma2_weight, d.accent_weight, d.low_accent_weight, d.low_hz, d.prior_2, d.prior_3];
+        if !(weights.iter().all(|x| x.is_finite() && *x >= 0.0) && d.memory_bars > 0.0 && d.low_hz > 0.0 && (1.0..=10.0).contains(&d.switch_margin) && (1.0..=10.0).contains(&d.metre_margin)) {
+            return Err(Error::bad_input("downbeat", "needs memory_bars > 0, low_hz > 0, weights and priors finite and >= 0, 1 <= switch_margin, metre_margin <= 10"));
+        }
         for l in &self.lfos {
             if !(l.period_bars.is_finite() && l.period_bars > 0.0 && l.min.is_finite() && l.max.is_finite()) {
                 return Err(Error::bad_input(format!("lfo {}", l.name), "period_bars must be > 0, range finite"));
@@ -199,7 +204,7 @@ impl Analyzer {
         validate_format("stream", sample_rate, channels)?;
         cfg.validate()?;
         let onset = OnsetDetector::new(sample_rate, cfg.onset);
-        let onset_bins = onset.log_spectrum().len();
+        let onset_hz = onset.log_spectrum_hz();
         let hop = onset.hop();
         let harmony = HarmonicCue::new(sample_rate, hop, 60.0 / cfg.tempo.min_bpm as f64, cfg.harmony);
         let ring_len = cfg.fft_size.max(onset.window()).max(harmony.window()).next_power_of_two();
@@ -230,7 +235,7 @@ impl Analyzer {
             onset,
             tempo,
             beat,
-            downbeat: DownbeatTracker::new(onset_bins, cfg.downbeat),
+            downbeat: DownbeatTracker::new(&onset_hz, cfg.downbeat),
             harmony,
             halved: false,
             spectrum: Spectrum::new(cfg.fft_size),
@@ -476,7 +481,7 @@ impl Analyzer {
         self.acc.onset_strength = self.acc.onset_strength.max(step.above);
         let oss = step.flux + self.cfg.beat.white_weight * step.white;
         self.tempo.push(oss);
-        self.downbeat.hop(self.onset.log_spectrum());
+        self.downbeat.hop(self.onset.log_spectrum(), step.flux);
         if self.harmony.hop() {
             let (older, newer) = Self::recent(&self.ring, self.total, self.harmony.window());
             self.harmony.frame(older, newer);
@@ -545,9 +550,10 @@ impl Analyzer {
             self.last_beat = Some(bt);
             // sequencer steps count from a bar start (plus one bar, so the first beats before
             // the first downbeat are steps too)
-            let step = self.beat_index - self.downbeat.slot() as i64 + super::downbeat::BEATS_PER_BAR as i64;
+            let m = self.downbeat.beats_per_bar() as i64;
+            let since_bar = self.beat_index - self.downbeat.slot() as i64 + m;
             for (i, s) in self.cfg.sequencers.iter().enumerate() {
-                if lfo::sequencer_step_active(s, step) {
+                if lfo::sequencer_step_active(s, since_bar.div_euclid(m), since_bar.rem_euclid(m), m) {
                     self.seq_trigger[i] = Some(bt);
                 }
             }
@@ -566,11 +572,12 @@ impl Analyzer {
             None => (0.0, 0.0),
         };
         let bar_beat = if self.beat_index >= 0 { self.downbeat.bar_position(self.beat_index) as f32 } else { 0.0 };
+        let beats_per_bar = self.downbeat.beats_per_bar() as f64;
         frame.beat = Beat {
             bpm: bpm.unwrap_or(frame.beat.bpm),
             confidence: if locked { 1.0 } else { self.tempo.confidence },
             phase,
-            bar_phase: (bar_beat + phase) / 4.0,
+            bar_phase: (bar_beat + phase) / beats_per_bar as f32,
             index: self.beat_index,
             pulse,
             on_beat,
@@ -582,7 +589,7 @@ impl Analyzer {
         // later value as an insert would.
         let (lfos, seqs) = self.lfo_slot.split_at(self.cfg.lfos.len());
         for (l, &slot) in self.cfg.lfos.iter().zip(lfos) {
-            self.lfo_vals[slot] = lfo::lfo_value(l, beat_pos);
+            self.lfo_vals[slot] = lfo::lfo_value(l, beat_pos / beats_per_bar);
         }
         for ((s, &slot), trig) in self.cfg.sequencers.iter().zip(seqs).zip(&self.seq_trigger) {
             self.lfo_vals[slot] = lfo::sequencer_env(s, trig.map(|t| te - t));
@@ -787,9 +794,11 @@ pub fn trim_beats_after_the_music(beats: &mut Vec<f64>, onsets: &[f64]) {
 }
 
 /// Whether a frame holds a beat the tracker put at a bar start (its `beat.index` is then
-/// the downbeat's place in the beat list).
+/// the downbeat's place in the beat list). The frame does not carry the bar's length m (2 to
+/// 4 beats), and needs not: `bar_phase` = (position + phase) / m is below (1 + phase) / 4 at
+/// position 0 for every m >= 2 and at or above it at any later position for every m <= 4.
 pub fn is_downbeat(f: &ParamFrame) -> bool {
-    f.beat.on_beat && f.beat.index >= 0 && (4.0 * f.beat.bar_phase + 1e-4).floor() == 0.0
+    f.beat.on_beat && f.beat.index >= 0 && f.beat.bar_phase + 1e-4 < (1.0 + f.beat.phase) / 4.0
 }
 
 /// A song's beat list, downbeats, tempo and tempo confidence.

@@ -1,9 +1,9 @@
 //! LFOs and beat sequencers on the tracked beat clock (never on summed frame deltas).
 //!
-//! The clock is the continuous beat position `beat_index + beat_phase` from the tracker;
-//! bars are 4 beats. An LFO's cycle position is `frac(bars / period_bars + phase_bars / period_bars)`.
-//! A sequencer has one step per beat; an active step triggers an attack/release envelope at
-//! the beat's time.
+//! The clock is the continuous beat position `beat_index + beat_phase` from the tracker, in
+//! bars of the tracked metre (2, 3 or 4 beats, `audio/downbeat.rs`). An LFO's cycle position
+//! is `frac(bars / period_bars + phase_bars / period_bars)`. A sequencer has one step per
+//! beat; an active step triggers an attack/release envelope at the beat's time.
 
 use serde::{Deserialize, Serialize};
 
@@ -34,7 +34,10 @@ pub struct LfoConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SequencerConfig {
     pub name: String,
-    /// One step per beat, repeating.
+    /// One step per beat, repeating. A pattern whose length is a multiple of 4 is written in
+    /// 4/4 bars and read bar by bar: in a shorter bar (2/4, 3/4) each bar's last steps are
+    /// skipped, so `[1,0,0,0]` stays on the downbeat. Any other length repeats regardless of
+    /// the bar (`[1]` is every beat).
     pub steps: Vec<bool>,
     pub attack_s: f32,
     pub release_s: f32,
@@ -81,10 +84,10 @@ fn name_seed(name: &str) -> u64 {
     name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
 }
 
-/// Value of an LFO at `beats` (continuous beat position), in its output range.
-pub fn lfo_value(cfg: &LfoConfig, beats: f64) -> f32 {
+/// Value of an LFO at `bars` (continuous position in bars), in its output range.
+pub fn lfo_value(cfg: &LfoConfig, bars: f64) -> f32 {
     let period = cfg.period_bars.max(1e-3) as f64;
-    let cycles = (beats / 4.0 + cfg.phase_bars as f64) / period;
+    let cycles = (bars + cfg.phase_bars as f64) / period;
     let x = cycles.rem_euclid(1.0) as f32;
     let u = match cfg.shape {
         Shape::Sine => 0.5 - 0.5 * (std::f32::consts::TAU * x).cos(),
@@ -120,12 +123,15 @@ pub fn sequencer_env(cfg: &SequencerConfig, since: Option<f64>) -> f32 {
     }
 }
 
-/// True when step `beat_index` of the sequencer is active.
-pub fn sequencer_step_active(cfg: &SequencerConfig, beat_index: i64) -> bool {
-    if cfg.steps.is_empty() || beat_index < 0 {
+/// True when the sequencer's step for beat `pos` of bar `bar` (bars of `beats_per_bar`
+/// beats, both counted from 0) is active.
+pub fn sequencer_step_active(cfg: &SequencerConfig, bar: i64, pos: i64, beats_per_bar: i64) -> bool {
+    let n = cfg.steps.len() as i64;
+    if n == 0 || bar < 0 || pos < 0 {
         return false;
     }
-    cfg.steps[(beat_index as usize) % cfg.steps.len()]
+    let step = if n % 4 == 0 { bar.rem_euclid(n / 4) * 4 + pos } else { (bar * beats_per_bar + pos).rem_euclid(n) };
+    cfg.steps.get(step as usize).copied().unwrap_or(false)
 }
 
 #[cfg(test)]
@@ -136,13 +142,13 @@ mod tests {
     fn lfo_shapes_hit_their_documented_values() {
         let sine = LfoConfig::new("s", Shape::Sine, 1.0);
         assert!(lfo_value(&sine, 0.0).abs() < 1e-6);
-        assert!((lfo_value(&sine, 2.0) - 1.0).abs() < 1e-6); // half a bar
+        assert!((lfo_value(&sine, 0.5) - 1.0).abs() < 1e-6); // half a bar
         let tri = LfoConfig::new("t", Shape::Triangle, 2.0);
-        assert!((lfo_value(&tri, 4.0) - 1.0).abs() < 1e-6); // one bar into a 2-bar cycle
+        assert!((lfo_value(&tri, 1.0) - 1.0).abs() < 1e-6); // one bar into a 2-bar cycle
         let saw = LfoConfig { min: -2.0, max: 2.0, ..LfoConfig::new("w", Shape::Saw, 1.0) };
-        assert!((lfo_value(&saw, 1.0) - -1.0).abs() < 1e-6);
+        assert!((lfo_value(&saw, 0.25) - -1.0).abs() < 1e-6);
         let sq = LfoConfig::new("q", Shape::Square, 1.0);
-        assert_eq!((lfo_value(&sq, 1.0), lfo_value(&sq, 3.0)), (1.0, 0.0));
+        assert_eq!((lfo_value(&sq, 0.25), lfo_value(&sq, 0.75)), (1.0, 0.0));
         let shifted = LfoConfig { phase_bars: 0.5, ..sine.clone() };
         assert!((lfo_value(&shifted, 0.0) - 1.0).abs() < 1e-6);
     }
@@ -152,10 +158,10 @@ mod tests {
         let n = LfoConfig::new("noise", Shape::Noise, 1.0);
         let mut prev = lfo_value(&n, 0.0);
         for i in 1..4000 {
-            let v = lfo_value(&n, i as f64 * 0.004);
+            let v = lfo_value(&n, i as f64 * 0.001);
             assert!((0.0..=1.0).contains(&v));
             assert!((v - prev).abs() < 0.02, "jump at {i}");
-            assert_eq!(v, lfo_value(&n, i as f64 * 0.004));
+            assert_eq!(v, lfo_value(&n, i as f64 * 0.001));
             prev = v;
         }
     }
@@ -163,7 +169,14 @@ mod tests {
     #[test]
     fn sequencer_follows_its_pattern_and_envelope() {
         let s = &default_sequencers()[1]; // backbeat 0 1 0 1
-        assert!(!sequencer_step_active(s, 0) && sequencer_step_active(s, 1) && sequencer_step_active(s, 5));
+        assert!(!sequencer_step_active(s, 0, 0, 4) && sequencer_step_active(s, 0, 1, 4) && sequencer_step_active(s, 1, 1, 4));
+        assert!(!sequencer_step_active(s, 0, 2, 4) && sequencer_step_active(s, 0, 3, 4));
+        // in 3/4 the bar's fourth step is skipped: the downbeat pattern stays on beat one
+        let down = &default_sequencers()[0];
+        let fired: Vec<(i64, i64)> = (0..3).flat_map(|bar| (0..3).map(move |pos| (bar, pos))).filter(|&(b, p)| sequencer_step_active(down, b, p, 3)).collect();
+        assert_eq!(fired, vec![(0, 0), (1, 0), (2, 0)]);
+        let every = &default_sequencers()[2];
+        assert!((0..3).all(|p| sequencer_step_active(every, 5, p, 3)));
         assert_eq!(sequencer_env(s, None), 0.0);
         assert!((sequencer_env(s, Some(0.05)) - 1.0).abs() < 1e-3);
         assert!(sequencer_env(s, Some(0.025)) > 0.4 && sequencer_env(s, Some(1.0)) < 0.05);

@@ -338,6 +338,12 @@ impl OnsetDetector {
         self.accent.latest()
     }
 
+    /// Centre frequency (Hz) of each value of [`Self::log_spectrum`].
+    pub fn log_spectrum_hz(&self) -> Vec<f32> {
+        let bin_hz = self.sample_rate as f32 / self.window() as f32;
+        (self.lo_bin..self.hi_bin).map(|k| k as f32 * bin_hz).collect()
+    }
+
     /// Replaces one occurrence of `old` in the sorted `v` by `new`, keeping it sorted: the
     /// elements between the two positions shift by one.
     fn replace_sorted(v: &mut [f32], old: f32, new: f32) {
