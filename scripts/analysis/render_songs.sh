@@ -4,8 +4,13 @@
 # * the ten Debian planetblupi-music-midi songs, each cut to its first $SECONDS s
 #   (trim_midi.py; they loop for 10-28 min) -> planetblupi/NAME.mid (the ground truth) and
 #   rendered with fluidsynth + TimGM6mb -> planetblupi/NAME.wav;
-# * the Amen break from npm supersonic-scsynth-samples tiled 20 times -> amen_x20.wav.
-# Needs: fluidsynth timgm6mb-soundfont planetblupi-music-midi sox (apt), mido (PyPI), npm.
+# * the Amen break from npm supersonic-scsynth-samples tiled 20 times -> amen_x20.wav;
+# * with --soundfonts, the same cut songs also rendered with MuseScore General and OPL3 FM
+#   (the corpus's other two soundfonts) -> planetblupi-musescore/NAME.wav and
+#   planetblupi-opl3/NAME.wav, for the soundfont invariance test (audio/soundfonts.rs).
+#   FluidR3_GM stays out: it is reserved for the held-out evaluation (docs/analysis.md).
+# Needs: fluidsynth timgm6mb-soundfont planetblupi-music-midi sox (apt), mido (PyPI), npm;
+# --soundfonts also musescore-general-soundfont opl3-soundfont.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 out="$root/tests/data/generated"
@@ -32,4 +37,24 @@ if [ ! -f "$amen" ]; then
   (cd "$out/npm" && { [ -f package.json ] || npm init -y >/dev/null; } && npm install --no-audit --no-fund supersonic-scsynth-samples >/dev/null)
 fi
 [ -f "$out/amen_x20.wav" ] || sox "$amen" -b 16 "$out/amen_x20.wav" repeat 19
+if [ "${1:-}" = --soundfonts ]; then
+  render_sf() {
+    local cut="$1" dir="$2" sf="$3" seconds="$4"
+    local wav; wav="$dir/$(basename "${cut%.mid}").wav"
+    [ -f "$wav" ] && return 0
+    # dynamic sample loading: MuseScore General is an SF3 that would otherwise be decoded
+    # whole at every start (the audio is the same); the trim drops the voices that linger
+    # for 25 s at -94 dB after the music, as scripts/corpus/common.py does
+    fluidsynth -ni -q -o synth.dynamic-sample-loading=1 -F "$wav.tmp.wav" -r 44100 -g 0.6 "$sf" "$cut"
+    sox "$wav.tmp.wav" "$wav.cut.wav" trim 0 "$((seconds + 2))"
+    rm "$wav.tmp.wav" && mv "$wav.cut.wav" "$wav"
+  }
+  export -f render_sf
+  for pair in musescore:/usr/share/sounds/sf3/MuseScore_General_Full.sf3 opl3:/usr/share/sounds/sf2/OPL-3_FM_128M.sf2; do
+    name="${pair%%:*}" sf="${pair#*:}"
+    [ -f "$sf" ] || { echo "render_songs.sh: $sf missing (apt-get install musescore-general-soundfont opl3-soundfont)" >&2; exit 1; }
+    mkdir -p "$out/planetblupi-$name"
+    ls "$out"/planetblupi/*.mid | xargs -P "$(nproc)" -I{} bash -c 'render_sf "$@"' _ {} "$out/planetblupi-$name" "$sf" "$seconds"
+  done
+fi
 echo "rendered into $out"

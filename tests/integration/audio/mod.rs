@@ -8,4 +8,6 @@ mod monotonic;
 mod onsets;
 mod real_music;
 mod scorer;
+mod slow_loops;
+mod soundfonts;
 mod tempo;
