@@ -6,6 +6,12 @@ report), per genre group and per soundfont.
     python3 scripts/corpus/build.py
     bash scripts/corpus/setup_madmom.sh            # optional: madmom's scratch venv
     python3 scripts/corpus/evaluate.py --write docs/analysis.md
+    python3 scripts/corpus/build.py --heldout      # FluidR3_GM renderings (apt-get install fluid-soundfont-gm)
+    python3 scripts/corpus/evaluate.py --heldout --write docs/analysis.md
+
+--heldout scores the FluidR3_GM renderings of every MIDI piece (a timbre no setting was chosen on)
+beside the same pieces' corpus renderings, and writes its own block (corpus/evaluate.py:heldout):
+on the report half both the pieces and the soundfont are unseen by the tuning.
 
 What runs (per audio file):
   raybeat   `raybeat analyze FILE --json` (beats, downbeats, onsets) and `raybeat mood FILE
@@ -48,7 +54,8 @@ RESULTS = CORPUS / "results"
 MADMOM_PY = ROOT / ".venv-madmom/bin/python"
 RIGHT = 0.8  # a continuity score at or above this counts as "right" for the error counts
 TOOLS = ["raybeat", "aubio", "librosa", "madmom", "madmom-online"]
-SOUNDFONT_ORDER = ["timgm6mb", "musescore", "opl3", "recording"]
+SOUNDFONT_ORDER = ["timgm6mb", "musescore", "opl3", "recording", "fluidr3"]
+HELDOUT = "fluidr3"  # common.HELDOUT_SOUNDFONTS: never rendered into the corpus, never read by tune.py
 
 
 # ---------------------------------------------------------------- estimates
@@ -184,14 +191,26 @@ def score(truth, est):
     return s
 
 
-def too_close(beats, bpm):
-    """raybeat's lists against issue 21's invariant: strictly increasing, beats at least 40%
-    of the beat period apart."""
+def too_close(beats, bpm, around=4):
+    """raybeat's lists against issue 21's invariant, beats at least 40% of the beat period
+    apart: (against the period of the song's one reported tempo, against the local period).
+    The tracker follows a local tempo and may take a stretch at twice the song's tempo, where
+    beats half the song's period apart are in step. The local period of a gap is the shorter
+    of the median intervals on each side of it (`around` each): at a change of tempo the
+    shorter is the one followed from then on (tests/integration/audio/monotonic.rs holds the
+    frames to the shorter of the two periods they report, for the same reason), so only a beat
+    out of step with its neighbours fails the second test. A list that is not increasing fails
+    both."""
     b = np.asarray(beats, dtype=float)
     if len(b) < 2:
-        return False
-    period = 60.0 / bpm if bpm and bpm > 0 else np.median(np.diff(b))
-    return bool(np.any(np.diff(b) <= 0) or np.any(np.diff(b) < 0.4 * period))
+        return False, False
+    d = np.diff(b)
+    if np.any(d <= 0):
+        return True, True
+    period = 60.0 / bpm if bpm and bpm > 0 else np.median(d)
+    local = [min([np.median(x) for x in (d[max(0, i - around):i], d[i + 1:i + 1 + around]) if len(x)] or [d[i]])
+             for i in range(len(d))]
+    return bool(np.any(d < 0.4 * period)), bool(np.any(d < 0.4 * np.asarray(local)))
 
 
 # ---------------------------------------------------------------- report
@@ -237,8 +256,8 @@ def corpus_tables(pieces):
     return "\n".join(lines)
 
 
-def report(pieces, scores, tools, info):
-    """scores[(pid, sf)][tool] = score dict."""
+def report(pieces, scores, tools, info, invariance=True):
+    """scores[(pid, sf)][tool] = score dict. invariance: the same-piece-three-soundfonts table."""
     L = []
     tool_label = {"raybeat": "raybeat", "aubio": "aubio", "librosa": "librosa (key: chroma+KK baseline)",
                   "madmom": "madmom offline (RNN+DBN)", "madmom-online": "madmom online (beats only)"}
@@ -311,11 +330,8 @@ def report(pieces, scores, tools, info):
             rows.append([mode, len(s)] + [fmt(cell(s, t, "key")[0]) for t in ktools])
         L.append(table(["mode", "renderings"] + [f"key MIREX {t}" for t in ktools], rows))
     # soundfont invariance and raybeat's list invariants
-    L.append("")
-    L.append("#### Same piece, three soundfonts (raybeat)")
-    L.append("")
     rows = []
-    for split in ("tune", "report"):
+    for split in ("tune", "report") if invariance else ():
         spread, octave_diff, n = 0, 0, 0
         for p in pieces:
             if p["split"] != split or "recording" in p["files"]:
@@ -328,14 +344,88 @@ def report(pieces, scores, tools, info):
             spread += max(fs) - min(fs) > 0.05
             octave_diff += len({s["level"] for s in ss}) > 1
         rows.append([split, n, spread, octave_diff])
-    L.append(table(["split", "pieces", "beat F spread > 0.05", "metrical level differs"], rows))
+    if invariance:
+        L.append("")
+        L.append("#### Same piece, three soundfonts (raybeat)")
+        L.append("")
+        L.append(table(["split", "pieces", "beat F spread > 0.05", "metrical level differs"], rows))
     if "raybeat" in tools:
-        bad = [x for x in scores if "raybeat" in scores[x] and scores[x]["raybeat"].get("too_close")]
-        uns = [x for x in scores if "raybeat" in scores[x] and scores[x]["raybeat"].get("unsorted")]
+        def flagged(key):
+            return sorted(x for x in scores if "raybeat" in scores[x] and scores[x]["raybeat"].get(key))
+
+        def listed(xs):
+            return (f" ({', '.join(f'{a}/{b}' for a, b in xs[:8])}{', ...' if len(xs) > 8 else ''})" if xs else "")
+
+        uns, bad, song = flagged("unsorted"), flagged("too_close"), flagged("too_close_song_tempo")
         L.append("")
         L.append(f"raybeat beat lists not strictly increasing: {len(uns)} of {len(scores)} renderings; "
-                 f"not increasing or with two beats under 40% of the reported beat period apart: {len(bad)}"
-                 + (f" ({', '.join(f'{a}/{b}' for a, b in sorted(bad)[:8])}{', ...' if len(bad) > 8 else ''})" if bad else "") + ".")
+                 f"with two beats under 40% of the local beat period apart (the shorter of the median "
+                 f"intervals on each side, 4 each): {len(bad)}{listed(bad)}; under 40% of the period of the song's one "
+                 f"reported tempo (a stretch tracked at twice that tempo shows here, and is in step): "
+                 f"{len(song)}{listed(song)}.")
+    L.append("")
+    L.append(info)
+    return "\n".join(L)
+
+
+def heldout_report(pieces, scores, tools, info):
+    """The FluidR3_GM renderings: the usual report over them alone, then the gap to the same
+    pieces' corpus renderings (the three soundfonts some settings were chosen on)."""
+    view = [dict(p, files={HELDOUT: p["heldout_files"][HELDOUT]}) for p in pieces]
+    held = {x: v for x, v in scores.items() if x[1] == HELDOUT}
+    pmap = {p["id"]: p for p in pieces}
+    L = [report(view, held, tools, info="", invariance=False).rstrip()]
+    L.append("")
+    L.append("#### Held-out soundfont against the corpus soundfonts, same pieces")
+    L.append("")
+    L.append("Means over the pieces that have both; \"corpus\" is the mean over that piece's TimGM6mb, "
+             "MuseScore General and OPL3 renderings.")
+    L.append("")
+    hdr = ["split", "tool", "pieces"] + [f"{k} {w}" for k in ("beat F", "CMLt", "onset F", "downbeat F", "key MIREX")
+                                         for w in ("corpus", "FluidR3")]
+    rows = []
+    for split in ("tune", "report"):
+        for tool in tools:
+            per = []  # (corpus mean per metric, heldout per metric)
+            for p in pieces:
+                if p["split"] != split or tool not in held.get((p["id"], HELDOUT), {}):
+                    continue
+                cs = [scores[(p["id"], sf)][tool] for sf in p["files"] if tool in scores.get((p["id"], sf), {})]
+                if cs:
+                    per.append((cs, held[(p["id"], HELDOUT)][tool]))
+            if not per:
+                continue
+            row = [split, tool, len(per)]
+            for k in ("beat_f", "cmlt", "onset_f", "downbeat_f", "key"):
+                corpus = mean([mean([c.get(k) for c in cs])[0] for cs, _ in per])[0]
+                row += [fmt(corpus), fmt(mean([h.get(k) for _, h in per])[0])]
+            rows.append(row)
+    L.append(table(hdr, rows))
+    if "raybeat" in tools:
+        L.append("")
+        L.append("raybeat, piece by piece (FluidR3 against the same piece's corpus renderings):")
+        L.append("")
+        rows = []
+        for split in ("tune", "report"):
+            n = gap = level = phase = 0
+            worst = []
+            for p in pieces:
+                h = held.get((p["id"], HELDOUT), {}).get("raybeat")
+                cs = [scores[(p["id"], sf)]["raybeat"] for sf in p["files"] if "raybeat" in scores.get((p["id"], sf), {})]
+                if p["split"] != split or h is None or not cs:
+                    continue
+                n += 1
+                d = h["beat_f"] - sum(c["beat_f"] for c in cs) / len(cs)
+                gap += abs(d) > 0.05
+                levels = [c["level"] for c in cs]
+                level += h["level"] != max(set(levels), key=levels.count)
+                phase += h["offbeat"] and not any(c["offbeat"] for c in cs)
+                worst.append((d, p["id"]))
+            worst = ", ".join(f"{pid} {d:+.2f}" for d, pid in sorted(worst)[:4] if d < -0.05)
+            rows.append([split, n, gap, level, phase, worst or "-"])
+        L.append(table(["split", "pieces", "beat F differs from the corpus mean by > 0.05",
+                        "metrical level differs from the corpus majority", "off-beat on FluidR3 only",
+                        "largest drops"], rows))
     L.append("")
     L.append(info)
     return "\n".join(L)
@@ -349,22 +439,38 @@ def main():
     ap.add_argument("--madmom-split", choices=["both", "report", "tune"], default="both",
                     help="where madmom runs (it is the slow one)")
     ap.add_argument("--split", choices=["both", "tune", "report"], default="both")
-    ap.add_argument("--write", help="markdown file whose <!-- corpus/evaluate.py:begin/end --> block is replaced")
+    ap.add_argument("--write", help="markdown file whose <!-- corpus/evaluate.py:begin/end --> block is replaced "
+                    "(with --heldout: the corpus/evaluate.py:heldout block)")
+    ap.add_argument("--heldout", action="store_true",
+                    help="score the FluidR3_GM renderings of build.py --heldout beside the same pieces' corpus renderings")
     args = ap.parse_args()
     t0 = time.perf_counter()
     manifest = json.loads((CORPUS / "manifest.json").read_text())
     pieces = manifest["pieces"]
+    if args.heldout:
+        pieces = [p for p in pieces if HELDOUT in p.get("heldout_files", {})]
+        if not pieces:
+            raise SystemExit("evaluate: the manifest has no held-out renderings: run build.py --heldout first")
     tools = [t for t in args.tools.split(",") if t]
     madmom_ok = "madmom" in tools and MADMOM_PY.exists()
     if "madmom" in tools and not madmom_ok:
         print("madmom: no scratch venv (.venv-madmom): run scripts/corpus/setup_madmom.sh; left out", file=sys.stderr)
-    files = [(p["id"], sf, str(ROOT / path)) for p in pieces for sf, path in p["files"].items()
+    files = [(p["id"], sf, str(ROOT / path)) for p in pieces
+             for sf, path in list(p["files"].items()) + list(p.get("heldout_files", {}).items() if args.heldout else [])
              if args.split in ("both", p["split"])]
     pool_tools = [t for t in tools if t in ("raybeat", "aubio", "librosa")]
     cached = {t: sum(cache_path(t, sf, pid).exists() for pid, sf, _ in files) for t in ("aubio", "librosa", "madmom")}
     jobs = [(pid, sf, wav, args.raybeat, pool_tools) for pid, sf, wav in files]
     print(f"evaluate: {len(files)} files, tools {pool_tools} on {args.jobs} processes", file=sys.stderr)
     est = {}
+    # librosa's beat tracker is a numba gufunc cached on disk: two workers compiling it at
+    # once can leave a cache that segfaults every later call (numba issue 10128; it happened
+    # here, and the pool then waits for ever on the lost file). One file first, in this
+    # process, compiles it once; the forked workers inherit it.
+    first = next((j for j in jobs if "librosa" in pool_tools and not cache_path("librosa", j[1], j[0]).exists()), None)
+    if first:
+        est[(first[0], first[1])] = run_file(first)[2]
+        jobs = [j for j in jobs if j is not first]
     with multiprocessing.Pool(args.jobs) as pool:
         for i, (pid, sf, out) in enumerate(pool.imap_unordered(run_file, jobs, chunksize=1)):
             est[(pid, sf)] = out
@@ -375,7 +481,8 @@ def main():
     madmom_note = "madmom: not run."
     pmap = {p["id"]: p for p in pieces}
     if madmom_ok:
-        mj = [(pid, sf, wav) for pid, sf, wav in files if args.madmom_split in ("both", pmap[pid]["split"])]
+        mj = [(pid, sf, wav) for pid, sf, wav in files if args.madmom_split in ("both", pmap[pid]["split"])
+              and (sf == HELDOUT or not args.heldout)]  # held-out: madmom (the slow one) on FluidR3 only
         run_madmom(mj, args.jobs)
         n_done = 0
         for pid, sf, _ in mj:
@@ -399,9 +506,10 @@ def main():
         for tool, e in out.items():
             s = score(truth, e)
             if tool == "raybeat":
-                s["too_close"] = too_close(e["beats"], e.get("tempo_bpm"))
+                s["too_close_song_tempo"], s["too_close"] = too_close(e["beats"], e.get("tempo_bpm"))
             scores[(pid, sf)][tool] = s
-    save(CORPUS / "results/scores.json", {f"{a}/{b}": v for (a, b), v in scores.items()})
+    save(CORPUS / ("results/scores_heldout.json" if args.heldout else "results/scores.json"),
+         {f"{a}/{b}": v for (a, b), v in scores.items()})
     # speed: seconds per file of each tool in this run (shared host, wall clock of the process)
     speed = []
     for tool, keys in (("raybeat", ("analyze",)), ("aubio", ("onset", "beat")), ("librosa", ("onset+beat",)),
@@ -416,11 +524,11 @@ def main():
             f"This run: {t_pool:.0f} s for raybeat/aubio/librosa, {t_madmom:.0f} s for madmom, with results already cached "
             f"for {cached['aubio']} (aubio), {cached['librosa']} (librosa) and {cached['madmom']} (madmom) of the {len(files)} files; "
             f"python {platform.python_version()}, mir_eval {mir_eval.__version__}.")
-    text = report(pieces, scores, report_tools, info)
-    (CORPUS / "report.md").write_text(text + "\n")
+    text = (heldout_report if args.heldout else report)(pieces, scores, report_tools, info)
+    (CORPUS / ("report_heldout.md" if args.heldout else "report.md")).write_text(text + "\n")
     print(text)
     if args.write:
-        compare.write_between_markers(args.write, "corpus/evaluate.py", text)
+        compare.write_between_markers(args.write, "corpus/evaluate.py:heldout" if args.heldout else "corpus/evaluate.py", text)
     print(f"evaluate: {time.perf_counter() - t0:.0f} s", file=sys.stderr)
 
 

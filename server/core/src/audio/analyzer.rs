@@ -115,6 +115,11 @@ impl AnalyzerConfig {
         if !(bh.is_finite() && (0.0..=2000.0).contains(&bh) && bw.is_finite() && (0.0..=100.0).contains(&bw) && self.beat.white_weight.is_finite() && (0.0..=100.0).contains(&self.beat.white_weight)) {
             return Err(Error::bad_input("onset.bass_hz / beat.bass_weight / beat.white_weight", format!("bass_hz {bh}, bass_weight {bw}, white_weight {}: need 0 <= bass_hz <= 2000, 0 <= the weights <= 100", self.beat.white_weight)));
         }
+        let hw = self.beat.half_weight;
+        if !(hw.is_finite() && (0.0..=1.0).contains(&hw)) {
+            // at 1 a beat and its off-beat score the same onsets: no phase could win
+            return Err(Error::bad_input("beat.half_weight", format!("{hw} is outside [0, 1]")));
+        }
         let (fr, fs) = (self.onset.floor_mean_ratio, self.onset.floor_mean_s);
         if !(fr.is_finite() && (0.0..=100.0).contains(&fr) && fs.is_finite() && fs > 0.0) {
             return Err(Error::bad_input("onset.floor_mean_*", format!("floor_mean_ratio {fr}, floor_mean_s {fs}: need 0 <= floor_mean_ratio <= 100, floor_mean_s > 0")));

@@ -68,11 +68,18 @@ pub struct BeatConfig {
     /// times the mean over the period (below, the grid free-runs from its last beat, and
     /// before a first anchor there are no beats).
     pub anchor_contrast: f32,
+    /// Weight of the eighth notes between the beats in the phase profile: a candidate phase
+    /// also scores the onsets half a period after it. A phase a sixteenth off the beat (a
+    /// bass and kick that push every beat by a sixteenth) then meets the sixteenths between
+    /// the eighths, usually the weakest positions, while the beat meets the off-beat eighths;
+    /// the beat and its off-beat still rank as before (each gets the other's onsets at this
+    /// weight). 0 = beats only.
+    pub half_weight: f32,
 }
 
 impl Default for BeatConfig {
     fn default() -> Self {
-        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1, anchor_every_hops: 8, bass_weight: 0.0, white_weight: 0.0, anchor_contrast: 1.15 }
+        BeatConfig { profile_beats: 16, decay: 0.9, continuity: 0.7, continuity_width: 0.1, anchor_every_hops: 8, bass_weight: 0.0, white_weight: 0.0, anchor_contrast: 1.15, half_weight: 0.0 }
     }
 }
 
@@ -200,42 +207,18 @@ impl BeatTracker {
         let newest = (self.n - 1) as f64;
         let cands = (p.ceil() as usize).max(3);
         self.scores.clear();
-        // scores[q] = sum_k decay^k oss(newest - q - k p). For a given k every candidate reads
-        // at the same fractional offset, so the interpolation weights are computed once per k
-        // and the inner loop walks the ring (this loop was 11% of the analysis profile).
+        // scores[q] = sum_k decay^k (oss(newest - q - k p) + half_weight oss(newest - q - (k + 1/2) p))
         self.scores.resize(cands, 0.0);
         self.scores.iter_mut().for_each(|s| *s = 0.0);
         let oldest = self.n.saturating_sub(self.len as u64) as i64;
-        let m = self.len - 1;
         let mut w = 1.0f64;
+        let half = self.cfg.half_weight as f64;
         for k in 0..self.cfg.profile_beats {
             let base = newest - k as f64 * p;
-            let i0 = base.floor();
-            let f = (base - i0) as f32;
-            let i0 = i0 as i64;
-            // candidate q reads positions i0 - q and i0 - q + 1
-            let lo = i0 - (cands as i64 - 1);
-            let start = (lo.max(0) as usize) & m;
-            let run = self.oss.get(start..start + cands + 1).filter(|_| lo >= oldest.max(0) && i0 + 1 < self.n as i64);
-            if let Some(run) = run {
-                // all inside the history: one contiguous run of the ring, newest candidate last
-                for (s, x) in self.scores.iter_mut().zip(run.windows(2).rev()) {
-                    let v = x[0] * (1.0 - f) + x[1] * f;
-                    *s += w * v as f64;
-                }
-            } else {
-                for (q, s) in self.scores.iter_mut().enumerate() {
-                    let i = i0 - q as i64;
-                    // same values as oss_at: zero outside the history, no neighbour past the newest
-                    let v = if i < oldest || i < 0 {
-                        0.0
-                    } else if i + 1 >= self.n as i64 {
-                        if i + 1 == self.n as i64 { self.oss[(i as usize) & m] } else { 0.0 }
-                    } else {
-                        self.oss[(i as usize) & m] * (1.0 - f) + self.oss[(i as usize + 1) & m] * f
-                    };
-                    *s += w * v as f64;
-                }
+            add_profile(&mut self.scores, &self.oss, self.len, self.n, oldest, base, w);
+            if half > 0.0 {
+                // the eighth note between this beat and the one before it
+                add_profile(&mut self.scores, &self.oss, self.len, self.n, oldest, base - 0.5 * p, half * w);
             }
             w *= self.cfg.decay as f64;
         }
@@ -281,6 +264,41 @@ impl BeatTracker {
         let delta = if den.abs() > 1e-12 { (0.5 * (r - l) / den).clamp(-0.5, 0.5) } else { 0.0 };
         // Larger q is older: +delta along q means earlier in time.
         Some(self.time_of(newest - best_q as f64 - delta))
+    }
+}
+
+/// Adds `w * oss(base - q)` to `scores[q]` for every candidate q (fractional positions
+/// interpolated; zero outside the history, no neighbour past the newest value). For a given
+/// base every candidate reads at the same fractional offset, so the interpolation weights are
+/// computed once and the inner loop walks the ring (this loop was 11% of the analysis profile).
+fn add_profile(scores: &mut [f64], oss: &[f32], len: usize, n: u64, oldest: i64, base: f64, w: f64) {
+    let cands = scores.len();
+    let m = len - 1;
+    let i0 = base.floor();
+    let f = (base - i0) as f32;
+    let i0 = i0 as i64;
+    // candidate q reads positions i0 - q and i0 - q + 1
+    let lo = i0 - (cands as i64 - 1);
+    let start = (lo.max(0) as usize) & m;
+    let run = oss.get(start..start + cands + 1).filter(|_| lo >= oldest.max(0) && i0 + 1 < n as i64);
+    if let Some(run) = run {
+        // all inside the history: one contiguous run of the ring, newest candidate last
+        for (s, x) in scores.iter_mut().zip(run.windows(2).rev()) {
+            let v = x[0] * (1.0 - f) + x[1] * f;
+            *s += w * v as f64;
+        }
+    } else {
+        for (q, s) in scores.iter_mut().enumerate() {
+            let i = i0 - q as i64;
+            let v = if i < oldest || i < 0 {
+                0.0
+            } else if i + 1 >= n as i64 {
+                if i + 1 == n as i64 { oss[(i as usize) & m] } else { 0.0 }
+            } else {
+                oss[(i as usize) & m] * (1.0 - f) + oss[(i as usize + 1) & m] * f
+            };
+            *s += w * v as f64;
+        }
     }
 }
 
@@ -330,6 +348,31 @@ mod tests {
             let k = (t / period_s).round();
             if (t - k * period_s).abs() < 0.5 * HOP_S { 1.0 } else { 0.0 }
         }
+    }
+
+    /// A groove whose loudest attack is the sixteenth before each beat (a pushed bass and
+    /// kick): beat 1.0, off-beat eighth 0.8, the push 1.2, nothing on the sixteenth after the
+    /// beat. Beats alone follow the push; with the eighths at half weight the beat scores
+    /// 1.0 + 0.5 x 0.8 = 1.4 against the push's 1.2 + 0.5 x 0 and the off-beat's 0.8 + 0.5.
+    #[test]
+    fn the_eighths_in_the_phase_profile_move_the_beat_off_a_louder_push() {
+        let period = 0.5;
+        let groove = move |h: u64| {
+            let x = (h as f64 * HOP_S / period).rem_euclid(1.0);
+            let near = |p: f64| ((x - p + 0.5).rem_euclid(1.0) - 0.5).abs() * period < 0.5 * HOP_S;
+            if near(0.0) { 1.0 } else if near(0.5) { 0.8 } else if near(0.75) { 1.2 } else { 0.0 }
+        };
+        let phase_of = |half_weight: f32| {
+            let cfg = BeatConfig { half_weight, ..Default::default() };
+            let mut t = BeatTracker::new(HOP_S, 0.0, 1.0, cfg);
+            let beats = run(&mut t, (20.0 / HOP_S) as u64, groove, |_| Some(120.0), |_, _| {});
+            let last = *beats.last().expect("beats");
+            (last / period).rem_euclid(1.0)
+        };
+        let circ = |a: f64, b: f64| ((a - b + 0.5).rem_euclid(1.0) - 0.5).abs();
+        let (plain, eighths) = (phase_of(0.0), phase_of(0.5));
+        assert!(circ(plain, 0.75) < 0.03, "beats alone: phase {plain:.3} (the push is at 0.75)");
+        assert!(circ(eighths, 0.0) < 0.03, "with the eighths: phase {eighths:.3} (the beat is at 0)");
     }
 
     #[test]
