@@ -133,11 +133,12 @@ fn bad_settings_are_refused_naming_the_setting() {
         AnalyzerConfig { onset: OnsetConfig { whiten_floor: 0.0, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { onset: OnsetConfig { whiten_gain: f32::INFINITY, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { beat: BeatConfig { half_weight: -0.5, ..Default::default() }, ..Default::default() },
+        AnalyzerConfig { onset: OnsetConfig { tilt: f32::INFINITY, ..Default::default() }, ..Default::default() },
         AnalyzerConfig { beat: BeatConfig { half_weight: f32::NAN, ..Default::default() }, ..Default::default() },
     ];
     for cfg in bad {
         match Analyzer::new(44_100, 2, cfg.clone()) {
-            Err(Error::BadInput { what, .. }) => assert!(["fps", "fft_size", "lock_bpm", "harmony", "tempo", "onset.log_gain", "onset.hops_per_window", "onset.whiten_*", "beat.half_weight"].contains(&what.as_str()), "{what}"),
+            Err(Error::BadInput { what, .. }) => assert!(["fps", "fft_size", "lock_bpm", "harmony", "tempo", "onset.log_gain", "onset.hops_per_window", "onset.whiten_*", "onset.tilt", "beat.half_weight"].contains(&what.as_str()), "{what}"),
             Err(e) => panic!("{cfg:?}: wrong error {e:?}"),
             Ok(_) => panic!("{cfg:?} accepted"),
         }

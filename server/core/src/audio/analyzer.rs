@@ -115,6 +115,10 @@ impl AnalyzerConfig {
         if !(bh.is_finite() && (0.0..=2000.0).contains(&bh) && bw.is_finite() && (0.0..=100.0).contains(&bw) && self.beat.white_weight.is_finite() && (0.0..=100.0).contains(&self.beat.white_weight)) {
             return Err(Error::bad_input("onset.bass_hz / beat.bass_weight / beat.white_weight", format!("bass_hz {bh}, bass_weight {bw}, white_weight {}: need 0 <= bass_hz <= 2000, 0 <= the weights <= 100", self.beat.white_weight)));
         }
+        let tilt = self.onset.tilt;
+        if !(tilt.is_finite() && (0.0..=2.0).contains(&tilt)) {
+            return Err(Error::bad_input("onset.tilt", format!("{tilt} is outside [0, 2]")));
+        }
         let hw = self.beat.half_weight;
         if !(hw.is_finite() && (0.0..=1.0).contains(&hw)) {
             // at 1 a beat and its off-beat score the same onsets: no phase could win

@@ -53,6 +53,12 @@ pub struct OnsetConfig {
     /// broadband flux: the voting bins from `lo_hz` up to this (kick drums and bass notes,
     /// which mark the beat where hi-hats and strums fill every off-beat as strongly).
     pub bass_hz: f32,
+    /// Spectral tilt of the flux the trackers read: each voting bin's rise weighs
+    /// `(f / 1 kHz)^-tilt` (weights scaled to a mean of 1). 0 = every bin alike, so that the
+    /// bins above 2 kHz, seven eighths of them, hold seven eighths of the vote and a bright
+    /// open hi-hat outvotes a kick; 1 = every octave alike. The peak picker's whitened flux
+    /// is not tilted.
+    pub tilt: f32,
     /// The threshold's floor also grows with the flux's long-run level: `threshold_floor +
     /// floor_mean_ratio * mean(picking flux over about floor_mean_s)`. A fixed floor that
     /// keeps noise out of a loud mix is above every soft attack of a quiet choir; a floor
@@ -77,6 +83,7 @@ impl Default for OnsetConfig {
             whiten_floor: 1e-4,
             whiten_gain: 10.0,
             bass_hz: 200.0,
+            tilt: 0.0,
             floor_mean_ratio: 0.3,
             floor_mean_s: 5.0,
         }
@@ -136,11 +143,13 @@ struct LogFlux {
     cur: Vec<f32>,
     /// Per bin: the rectified rise of this hop over the reference (scratch).
     rise: Vec<f32>,
+    /// Per-bin weights of the flux (mean 1), or None for the plain mean.
+    weights: Option<Vec<f32>>,
 }
 
 impl LogFlux {
     fn new(bins: usize, gain: f32) -> Self {
-        LogFlux { gain, prev: [vec![0.0; bins], vec![0.0; bins]], newest: 0, cur: vec![0.0; bins], rise: vec![0.0; bins] }
+        LogFlux { gain, prev: [vec![0.0; bins], vec![0.0; bins]], newest: 0, cur: vec![0.0; bins], rise: vec![0.0; bins], weights: None }
     }
 
     /// The mean rise of the first `bins` bins at the last step.
@@ -194,7 +203,10 @@ impl LogFlux {
             out[n - 1] = rise(cur[n - 1], reference[n - 2], reference[n - 1], reference[n - 1]);
         }
         // summed in eight lanes (an in-order sum of ~370 values was one long dependency chain)
-        let flux = super::lanes::sum(&self.rise[..n]) / n as f32;
+        let flux = match &self.weights {
+            Some(w) => self.rise[..n].iter().zip(w).map(|(r, w)| r * w).sum::<f32>() / n as f32,
+            None => super::lanes::sum(&self.rise[..n]) / n as f32,
+        };
         std::mem::swap(&mut self.prev[slot], &mut self.cur);
         self.newest = slot;
         if flux.is_finite() { flux } else { 0.0 }
@@ -283,7 +295,15 @@ impl OnsetDetector {
             spectrum: Spectrum::new(win),
             hop,
             sample_rate,
-            accent: LogFlux::new(bins, cfg.log_gain),
+            accent: {
+                let mut f = LogFlux::new(bins, cfg.log_gain);
+                if cfg.tilt != 0.0 {
+                    let w: Vec<f32> = (lo..hi).map(|k| (k as f32 * bin_hz / 1000.0).powf(-cfg.tilt)).collect();
+                    let mean = w.iter().sum::<f32>() / w.len() as f32;
+                    f.weights = Some(w.iter().map(|x| x / mean).collect());
+                }
+                f
+            },
             whitening: (cfg.whiten_s > 0.0).then(|| Whitening {
                 // 60 dB (a factor 1e-3) in whiten_s
                 decay: 10f32.powf(-3.0 * hop as f32 / sample_rate as f32 / cfg.whiten_s),
@@ -434,5 +454,39 @@ mod tests {
                 assert_eq!(sorted[len / 2], *m);
             }
         }
+    }
+
+    /// The largest tracker flux of a sine burst at `hz` starting mid-signal.
+    fn burst_flux(hz: f32, tilt: f32) -> f32 {
+        let sr = 44_100u32;
+        let mut d = OnsetDetector::new(sr, OnsetConfig { tilt, ..Default::default() });
+        let (hop, win) = (d.hop, onset_window(sr));
+        let x: Vec<f32> = (0..sr as usize / 2)
+            .map(|i| {
+                // a 10 ms raised-cosine fade-in: an abrupt start would be a click in every bin
+                let t = (i as f32 - sr as f32 / 4.0) / sr as f32;
+                let fade = if t < 0.0 { 0.0 } else if t < 0.01 { 0.5 - 0.5 * (std::f32::consts::PI * t / 0.01).cos() } else { 1.0 };
+                fade * 0.5 * (std::f32::consts::TAU * hz * i as f32 / sr as f32).sin()
+            })
+            .collect();
+        let mut best = 0.0f32;
+        let mut end = win;
+        while end <= x.len() {
+            best = best.max(d.process(&x[end - win..end], &[], end as f64 / sr as f64).flux);
+            end += hop;
+        }
+        best
+    }
+
+    #[test]
+    fn tilt_moves_the_trackers_vote_from_high_bins_to_low_ones() {
+        // one bin's worth of attack either way: the plain mean weighs it alike wherever it is
+        let (lo0, hi0) = (burst_flux(100.0, 0.0), burst_flux(8000.0, 0.0));
+        let (lo1, hi1) = (burst_flux(100.0, 0.5), burst_flux(8000.0, 0.5));
+        assert!(lo0 > 0.0 && hi0 > 0.0);
+        // (8000 / 100)^0.5 ~ 9: the low burst gains about that much on the high one
+        let gain = (lo1 / hi1) / (lo0 / hi0);
+        println!("low/high flux: plain {:.3}, tilt 0.5 {:.3}: x{gain:.2}", lo0 / hi0, lo1 / hi1);
+        assert!((5.0..15.0).contains(&gain), "tilt 0.5 moved the low/high ratio by {gain}");
     }
 }
