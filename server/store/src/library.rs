@@ -26,7 +26,8 @@ use tokio::sync::broadcast;
 /// Bump when the analysis makes different results from the same audio (a new beat
 /// tracker, say): every stored result with another key is redone in the background.
 /// 2: downbeats from chroma change and low accent, bars of 2, 3 or 4 beats.
-pub const ANALYSIS_VERSION: u32 = 2;
+/// 3: the bass band's vote on the beat against its off-beat (audio/bass_phase.rs).
+pub const ANALYSIS_VERSION: u32 = 3;
 
 /// The key a stored result is valid under: analysis, frame layout, mood model, block
 /// format and the analyser's settings.

@@ -11,6 +11,7 @@
 //! beat phase, pulse and LFOs are evaluated at the end of the interval (the newest instant
 //! the analyzer has heard). Onsets and beats carry their own true times.
 
+use super::bass_phase::{BassPhase, BassPhaseConfig};
 use super::beat::{BeatConfig, BeatTracker};
 use super::downbeat::{DownbeatConfig, DownbeatTracker};
 use super::decode::{validate_format, DecodedAudio};
@@ -52,6 +53,8 @@ pub struct AnalyzerConfig {
     pub downbeat: DownbeatConfig,
     /// The harmonic-change check on the tempo's octave doubling.
     pub harmony: HarmonyConfig,
+    /// The bass band's vote on the beat against its off-beat.
+    pub bass_phase: BassPhaseConfig,
     pub lfos: Vec<LfoConfig>,
     pub sequencers: Vec<SequencerConfig>,
 }
@@ -70,6 +73,7 @@ impl Default for AnalyzerConfig {
             beat: BeatConfig::default(),
             downbeat: DownbeatConfig::default(),
             harmony: HarmonyConfig::default(),
+            bass_phase: BassPhaseConfig::default(),
             lfos: lfo::default_lfos(),
             sequencers: lfo::default_sequencers(),
         }
@@ -118,6 +122,10 @@ impl AnalyzerConfig {
         let tilt = self.onset.tilt;
         if !(tilt.is_finite() && (0.0..=2.0).contains(&tilt)) {
             return Err(Error::bad_input("onset.tilt", format!("{tilt} is outside [0, 2]")));
+        }
+        let bp = &self.bass_phase;
+        if !((1..=64).contains(&bp.beats) && bp.ratio.is_finite() && bp.ratio >= 1.0 && (1..=64).contains(&bp.wins)) {
+            return Err(Error::bad_input("bass_phase", format!("beats {}, ratio {}, wins {}: need 1 <= beats <= 64, ratio >= 1, 1 <= wins <= 64", bp.beats, bp.ratio, bp.wins)));
         }
         let hw = self.beat.half_weight;
         if !(hw.is_finite() && (0.0..=1.0).contains(&hw)) {
@@ -178,6 +186,7 @@ pub struct Analyzer {
     beat: BeatTracker,
     downbeat: DownbeatTracker,
     harmony: HarmonicCue,
+    bass_phase: BassPhase,
     /// The harmonic cue put the beat at the undoubled tempo (see [`super::harmony`]).
     halved: bool,
     spectrum: Spectrum,
@@ -220,6 +229,7 @@ impl Analyzer {
         let hop_s = hop as f64 / sample_rate as f64;
         let tempo = TempoEstimator::new(1.0 / hop_s, cfg.tempo);
         let beat = BeatTracker::new(hop_s, onset.time_offset_s(), 60.0 / cfg.tempo.min_bpm.min(30.0) as f64, cfg.beat);
+        let bass_phase = BassPhase::new(hop_s, onset.time_offset_s(), 60.0 / cfg.tempo.min_bpm.min(30.0) as f64, cfg.bass_phase);
         let bin_hz = sample_rate as f32 / cfg.fft_size as f32;
         let nyq_bin = cfg.fft_size / 2 + 1;
         let group_bins = GROUP_RANGES_HZ.map(|(lo, hi)| {
@@ -246,6 +256,7 @@ impl Analyzer {
             beat,
             downbeat: DownbeatTracker::new(&onset_hz, cfg.downbeat),
             harmony,
+            bass_phase,
             halved: false,
             spectrum: Spectrum::new(cfg.fft_size),
             bands: BandMap::new(sample_rate, cfg.fft_size),
@@ -498,12 +509,17 @@ impl Analyzer {
         let undoubled = self.tempo.undoubled_bpm.filter(|_| self.lock_bpm.is_none());
         let bpm = self.followed_bpm();
         let phase_oss = oss + self.cfg.beat.bass_weight * step.bass;
+        self.bass_phase.push(step.bass);
         if let Some(bt) = self.beat.step(phase_oss, now, bpm) {
             let p0 = undoubled.map(|b| 60.0 / b as f64);
             let v = self.harmony.judge(bt, p0);
             self.halved = v.halve;
             if let (true, Some(p0)) = (v.off_phase, p0) {
                 self.beat.shift_grid(-0.5 * p0);
+            } else if p0.is_none() && self.bass_phase.judge(bt, self.beat.period_s) {
+                // not doubled (a doubled grid's half period is a sixteenth): the low band's
+                // beat is the other half of the grid
+                self.beat.shift_grid(-0.5 * self.beat.period_s);
             }
             self.downbeat.beat();
             self.acc.beats.push(bt);

@@ -3,6 +3,7 @@
 //! that ties them into `ParamFrame`s. Scoring against truth lives in the lab crate.
 
 pub mod analyzer;
+mod bass_phase;
 pub mod decimate;
 mod beat;
 pub mod decode;
@@ -19,6 +20,7 @@ mod tempo_induction;
 
 pub use analyzer::{run_analyzer, Analyzer, AnalyzerConfig, SongAnalysis};
 // The stages' settings, as `AnalyzerConfig` holds them (the stages themselves are private).
+pub use bass_phase::BassPhaseConfig;
 pub use beat::BeatConfig;
 pub use downbeat::DownbeatConfig;
 pub use envelope::TransientConfig;
