@@ -1,4 +1,5 @@
 mod analyzer;
+mod bass_phase;
 mod cli;
 mod decode;
 mod harmony;

@@ -519,7 +519,7 @@ impl Analyzer {
             } else if p0.is_none() && self.bass_phase.judge(bt, self.beat.period_s) {
                 // not doubled (a doubled grid's half period is a sixteenth): the low band's
                 // beat is the other half of the grid
-                self.beat.shift_grid(-0.5 * self.beat.period_s);
+                self.beat.flip_phase();
             }
             self.downbeat.beat();
             self.acc.beats.push(bt);

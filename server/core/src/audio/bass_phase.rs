@@ -4,8 +4,9 @@
 //! kick on the beat, and the tracker then taps the off-beat. Listeners take the beat from the
 //! low accents (kick, bass) where those are periodic. At each beat this cue compares the bass
 //! band's flux on the followed grid with its flux half a period away, over the last `beats`
-//! beats; where the other half wins by `ratio` on `wins` beats in a row, the analyzer moves the
-//! grid by half a period ([`super::beat::BeatTracker::shift_grid`], as the harmonic cue does).
+//! beats; where the other half wins by `ratio` on `wins` beats in a row, the analyzer flips the
+//! tracker's phase ([`super::beat::BeatTracker::flip_phase`]: the onset profile is read half a
+//! period back from then on, so the flip holds against an off-beat accent of any strength).
 
 use serde::{Deserialize, Serialize};
 

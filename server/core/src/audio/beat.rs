@@ -106,6 +106,9 @@ pub struct BeatTracker {
     grid_beat: Option<f64>,
     /// Period in seconds of the grid currently followed.
     pub period_s: f64,
+    /// The beat is the other half of the period from where the onset profile's best phase
+    /// is ([`Self::flip_phase`]): the profile is read half a period back.
+    flipped: bool,
 }
 
 impl BeatTracker {
@@ -129,6 +132,7 @@ impl BeatTracker {
             emitted_at: None,
             grid_beat: None,
             period_s: 0.5,
+            flipped: false,
         }
     }
 
@@ -145,6 +149,11 @@ impl BeatTracker {
         self.n += 1;
         let bpm = bpm? as f64;
         let period = 60.0 / bpm;
+        // a new metrical level (the tempo doubled or halved): which half is the beat is
+        // for the caller's cue to find again on the new grid
+        if (period / self.period_s).ln().abs() > 1.25f64.ln() {
+            self.flipped = false;
+        }
         self.period_s = period;
         // The phase profile costs ~P x profile_beats reads: refresh it every few hops and
         // check the cached grid against the clock on every hop.
@@ -201,6 +210,16 @@ impl BeatTracker {
         }
     }
 
+    /// The onset profile's best phase is the off-beat (the bass band's vote,
+    /// [`super::bass_phase`]): from now on the profile is read half a period back, so that
+    /// its best phase lands on the beat, and the grid moves there now. A second call undoes
+    /// it. Unlike [`Self::shift_grid`], which only moves the grid and leaves the phase inertia
+    /// to hold it, this holds against an off-beat accent of any strength.
+    pub fn flip_phase(&mut self) {
+        self.flipped = !self.flipped;
+        self.shift_grid(-0.5 * self.period_s);
+    }
+
     /// Time of the most recent beat according to the phase profile, or None where the last
     /// beats hold no onset evidence.
     fn find_anchor(&mut self, p: f64) -> Option<f64> {
@@ -213,8 +232,9 @@ impl BeatTracker {
         let oldest = self.n.saturating_sub(self.len as u64) as i64;
         let mut w = 1.0f64;
         let half = self.cfg.half_weight as f64;
+        let back = if self.flipped { 0.5 * p } else { 0.0 };
         for k in 0..self.cfg.profile_beats {
-            let base = newest - k as f64 * p;
+            let base = newest - k as f64 * p - back;
             add_profile(&mut self.scores, &self.oss, self.len, self.n, oldest, base, w);
             if half > 0.0 {
                 // the eighth note between this beat and the one before it
