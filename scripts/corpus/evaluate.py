@@ -31,6 +31,7 @@ aubio, librosa and madmom results are cached under tests/data/corpus/results/ (t
 does not change); raybeat runs every time. Nothing here changes a tracker setting.
 """
 import argparse
+import collections
 import json
 import math
 import multiprocessing
@@ -330,21 +331,21 @@ def report(pieces, scores, tools, info, invariance=True):
             rows.append([mode, len(s)] + [fmt(cell(s, t, "key")[0]) for t in ktools])
         L.append(table(["mode", "renderings"] + [f"key MIREX {t}" for t in ktools], rows))
     # soundfont invariance and raybeat's list invariants
-    rows = []
-    for split in ("tune", "report") if invariance else ():
-        spread, octave_diff, n = 0, 0, 0
-        for p in pieces:
-            if p["split"] != split or "recording" in p["files"]:
-                continue
-            ss = [scores[(p["id"], sf)]["raybeat"] for sf in p["files"] if (p["id"], sf) in scores and "raybeat" in scores[(p["id"], sf)]]
-            if len(ss) < 2:
-                continue
-            n += 1
-            fs = [s["beat_f"] for s in ss]
-            spread += max(fs) - min(fs) > 0.05
-            octave_diff += len({s["level"] for s in ss}) > 1
-        rows.append([split, n, spread, octave_diff])
     if invariance:
+        rows = []
+        for split in ("tune", "report"):
+            spread, octave_diff, n = 0, 0, 0
+            for p in pieces:
+                if p["split"] != split or "recording" in p["files"]:
+                    continue
+                ss = [scores[(p["id"], sf)]["raybeat"] for sf in p["files"] if (p["id"], sf) in scores and "raybeat" in scores[(p["id"], sf)]]
+                if len(ss) < 2:
+                    continue
+                n += 1
+                fs = [s["beat_f"] for s in ss]
+                spread += max(fs) - min(fs) > 0.05
+                octave_diff += len({s["level"] for s in ss}) > 1
+            rows.append([split, n, spread, octave_diff])
         L.append("")
         L.append("#### Same piece, three soundfonts (raybeat)")
         L.append("")
@@ -373,7 +374,6 @@ def heldout_report(pieces, scores, tools, info):
     pieces' corpus renderings (the three soundfonts some settings were chosen on)."""
     view = [dict(p, files={HELDOUT: p["heldout_files"][HELDOUT]}) for p in pieces]
     held = {x: v for x, v in scores.items() if x[1] == HELDOUT}
-    pmap = {p["id"]: p for p in pieces}
     L = [report(view, held, tools, info="", invariance=False).rstrip()]
     L.append("")
     L.append("#### Held-out soundfont against the corpus soundfonts, same pieces")
@@ -418,7 +418,9 @@ def heldout_report(pieces, scores, tools, info):
                 d = h["beat_f"] - sum(c["beat_f"] for c in cs) / len(cs)
                 gap += abs(d) > 0.05
                 levels = [c["level"] for c in cs]
-                level += h["level"] != max(set(levels), key=levels.count)
+                # the most common level, ties to the first soundfont's (max over a set was
+                # decided by string hashing: 12 or 13 from run to run)
+                level += h["level"] != collections.Counter(levels).most_common(1)[0][0]
                 phase += h["offbeat"] and not any(c["offbeat"] for c in cs)
                 worst.append((d, p["id"]))
             worst = ", ".join(f"{pid} {d:+.2f}" for d, pid in sorted(worst)[:4] if d < -0.05)

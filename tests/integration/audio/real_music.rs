@@ -29,6 +29,12 @@ fn have_fluidsynth() -> bool {
 /// The songs cut to their first 90 s and rendered by scripts/analysis/render_songs.sh
 /// (about a minute on two cores; cached): (cut MIDI, wav) pairs.
 pub(crate) fn rendered_songs() -> Result<Vec<(PathBuf, PathBuf)>, String> {
+    rendered_songs_with(&[])
+}
+
+/// [`rendered_songs`], with `flags` passed to render_songs.sh (`--soundfonts` also renders
+/// the songs with the corpus's other soundfonts).
+pub(crate) fn rendered_songs_with(flags: &[&str]) -> Result<Vec<(PathBuf, PathBuf)>, String> {
     if !Path::new(MIDI_DIR).is_dir() {
         return Err(format!("{MIDI_DIR} missing (apt-get install planetblupi-music-midi)"));
     }
@@ -40,9 +46,9 @@ pub(crate) fn rendered_songs() -> Result<Vec<(PathBuf, PathBuf)>, String> {
     static ONE_RENDER: std::sync::Mutex<()> = std::sync::Mutex::new(());
     let _one = ONE_RENDER.lock().unwrap_or_else(|e| e.into_inner());
     let script = crate::support::repo("scripts/analysis/render_songs.sh");
-    let out = Command::new("bash").arg(&script).output().map_err(|e| format!("cannot run {}: {e}", script.display()))?;
+    let out = Command::new("bash").arg(&script).args(flags).output().map_err(|e| format!("cannot run {}: {e}", script.display()))?;
     if !out.status.success() {
-        return Err(format!("render_songs.sh failed: {}", String::from_utf8_lossy(&out.stderr).trim()));
+        return Err(format!("render_songs.sh {} failed: {}", flags.join(" "), String::from_utf8_lossy(&out.stderr).trim()));
     }
     let dir = generated().join("planetblupi");
     let mut pairs: Vec<(PathBuf, PathBuf)> = std::fs::read_dir(&dir)

@@ -14,21 +14,26 @@ use raybeat_lab::score::beat_f;
 const LOOPS: [(&str, usize); 5] =
     [("loop_breakbeat", 4), ("loop_amen", 4), ("loop_electric", 4), ("loop_garzul", 16), ("loop_mika", 16)];
 
-fn tiled(name: &str, speed: f64, secs: f64) -> Result<(DecodedAudio, f64), String> {
+fn load(name: &str) -> Result<DecodedAudio, String> {
     let rel = format!("node_modules/supersonic-scsynth-samples/samples/{name}.flac");
     let p = crate::support::repo(&rel);
     let p = if p.is_file() { p } else { crate::support::repo("tests/data/generated/npm").join(&rel) };
     if !p.is_file() {
         return Err(format!("{} missing (run npm ci at the repository root)", p.display()));
     }
-    let one = decode_file(&p).map_err(|e| e.to_string())?;
+    decode_file(&p).map_err(|e| e.to_string())
+}
+
+/// The loop played at `speed` (its samples declared at that fraction of their rate) and tiled
+/// to at least `secs`; with the loop's length in seconds at that speed.
+fn tiled(one: &DecodedAudio, speed: f64, secs: f64) -> (DecodedAudio, f64) {
     let rate = (one.sample_rate as f64 * speed).round() as u32;
     let loop_s = one.duration_s() * one.sample_rate as f64 / rate as f64;
     let mut interleaved = Vec::new();
     while (interleaved.len() / one.channels as usize) < (secs * rate as f64) as usize {
         interleaved.extend_from_slice(&one.interleaved);
     }
-    Ok((DecodedAudio { sample_rate: rate, interleaved, ..one }, loop_s))
+    (DecodedAudio { sample_rate: rate, interleaved, ..one.clone() }, loop_s)
 }
 
 /// (loop, true BPM, estimated BPM, beat F) of each loop tiled to 40 s, at its own speed or
@@ -36,17 +41,15 @@ fn tiled(name: &str, speed: f64, secs: f64) -> Result<(DecodedAudio, f64), Strin
 fn run(slow_to: Option<f64>) -> Option<Vec<(String, f64, f64, f64)>> {
     let mut out = Vec::new();
     for (name, beats) in LOOPS {
-        let speed = match (slow_to, tiled(name, 1.0, 0.0)) {
-            (Some(bpm), Ok((_, loop_s))) => bpm / (60.0 * beats as f64 / loop_s),
-            _ => 1.0,
-        };
-        let (audio, loop_s) = match tiled(name, speed, 40.0) {
+        let one = match load(name) {
             Ok(x) => x,
             Err(why) => {
                 skip_or_fail("drum loops", why);
                 return None;
             }
         };
+        let speed = slow_to.map_or(1.0, |bpm| bpm / (60.0 * beats as f64 / one.duration_s()));
+        let (audio, loop_s) = tiled(&one, speed, 40.0);
         let beat = loop_s / beats as f64;
         let truth: Vec<f64> = (0..).map(|k| k as f64 * beat).take_while(|t| *t < audio.duration_s()).collect();
         let s = run_analyzer(&audio, &AnalyzerConfig::default(), &mut |_| {}).unwrap();

@@ -8,43 +8,27 @@
 //! held-out clip that started it was one of these songs under another soundfont tracked on
 //! the off-beat (beat F 0.000, AMLt 0.96): a change of timbre flipped the phase choice.
 
-use super::real_music::{rendered_songs, skip_or_fail};
+use super::real_music::{rendered_songs_with, skip_or_fail};
 use raybeat_core::audio::decode::decode_file;
 use raybeat_core::audio::{run_analyzer, AnalyzerConfig};
 use raybeat_lab::midi_truth::midi_truth;
 use raybeat_lab::score::{beat_f, continuity};
 use std::path::PathBuf;
-use std::process::Command;
 
-const OTHER_SOUNDFONTS: [(&str, &str); 2] = [
-    ("musescore", "/usr/share/sounds/sf3/MuseScore_General_Full.sf3"),
-    ("opl3", "/usr/share/sounds/sf2/OPL-3_FM_128M.sf2"),
-];
+/// The folders render_songs.sh --soundfonts renders into, after planetblupi/ (TimGM6mb).
+const OTHER_SOUNDFONTS: [&str; 2] = ["musescore", "opl3"];
 
-/// (song name, cut MIDI, [TimGM6mb wav, MuseScore wav, OPL3 wav]).
+/// (song name, cut MIDI, [TimGM6mb wav, MuseScore wav, OPL3 wav]). The script checks for
+/// the soundfonts and names the package that is missing.
 fn songs_in_three_soundfonts() -> Result<Vec<(String, PathBuf, Vec<PathBuf>)>, String> {
-    let songs = rendered_songs()?;
-    for (_, sf) in OTHER_SOUNDFONTS {
-        if !std::path::Path::new(sf).is_file() {
-            return Err(format!("{sf} missing (apt-get install musescore-general-soundfont opl3-soundfont)"));
-        }
-    }
-    let script = crate::support::repo("scripts/analysis/render_songs.sh");
-    let out = Command::new("bash")
-        .arg(&script)
-        .arg("--soundfonts")
-        .output()
-        .map_err(|e| format!("cannot run {}: {e}", script.display()))?;
-    if !out.status.success() {
-        return Err(format!("render_songs.sh --soundfonts failed: {}", String::from_utf8_lossy(&out.stderr).trim()));
-    }
+    let songs = rendered_songs_with(&["--soundfonts"])?;
     let generated = crate::support::repo("tests/data/generated");
     Ok(songs
         .into_iter()
         .map(|(mid, wav)| {
             let name = mid.file_stem().unwrap().to_string_lossy().into_owned();
             let mut wavs = vec![wav];
-            for (sf, _) in OTHER_SOUNDFONTS {
+            for sf in OTHER_SOUNDFONTS {
                 wavs.push(generated.join(format!("planetblupi-{sf}")).join(format!("{name}.wav")));
             }
             (name, mid, wavs)
