@@ -183,8 +183,16 @@ fn render_ray(ray: Ray, t_start: f32) -> vec4<f32> {
     // colour is blended in at the reflectivity, so its error shows that much less).
     let refl_steps = max(u32(globals.reflect.y), 1u);
     let refl_eps = globals.march.y * max(globals.reflect.z, 1.0);
+    // The aa pass's extra samples (g_count_rays false) also skip surfaces reflecting at most
+    // reflect.w: a sample is 1/N of its pixel and the bounce its reflectivity of that, while
+    // the bounce's march costs about as much as the primary ray's (menger: 26 of 59
+    // evaluations per pixel at reflectivity 0.08).
+    var least = max(globals.reflect.x, 0.01);
+    if (!g_count_rays) {
+        least = max(least, globals.reflect.w);
+    }
     for (var b = 0u; b < bounces; b = b + 1u) {
-        if (weight <= max(globals.reflect.x, 0.01)) {
+        if (weight <= least) {
             break;
         }
         g_category = STAT_REFLECTION;

@@ -53,6 +53,10 @@ pub struct RenderOptions {
     /// Relative jump of the primary hit distance to a neighbour (or hit against miss) that
     /// flags a pixel.
     pub aa_depth: f32,
+    /// The extra samples of a supersampled pixel trace no bounce off a surface reflecting at
+    /// most this (0: the same surfaces as the pixel-centre ray). A sample weighs 1/N of its
+    /// pixel and a bounce its reflectivity of that, at about the primary ray's cost.
+    pub aa_reflection_min: f32,
     pub bloom: bool,
     /// Also read back the HDR buffer (rgba16float as f32; alpha = primary hit distance, -1 miss).
     pub read_hdr: bool,
@@ -88,6 +92,7 @@ impl Default for RenderOptions {
             aa: 1,
             aa_contrast: 0.1,
             aa_depth: 0.1,
+            aa_reflection_min: 0.0,
             bloom: true,
             read_hdr: false,
             read_cone: false,
@@ -100,7 +105,7 @@ impl Default for RenderOptions {
 pub const LEVELS: &[(&str, &str)] = &[
     ("default", "the defaults: over-relaxed primary and reflection rays, 48 plain shadow steps of <= 0.5, 5 AO taps, hit 0.75 px (the scene's), no AA"),
     ("fast", "issue 20's cheaper frame: every marched ray over-relaxed, 24 shadow steps of <= 1.5, 3 AO taps and none at reflection hits, reflections only off surfaces reflecting > 0.1 with 20 steps, and a tighter hit threshold (0.25 px) that the savings pay for"),
-    ("aa", "anti-aliased at about the defaults' cost: 2 samples where neighbours differ, a 0.15 px hit threshold, and fast's cheap savings (relaxed shadow and cone rays, 32 shadow steps of <= 1.5, 3 AO taps, none at reflection hits)"),
+    ("aa", "anti-aliased at about the defaults' cost: 2 samples where neighbours differ, a 0.15 px hit threshold, and fast's cheap savings (relaxed shadow and cone rays, 32 shadow steps of <= 1.5, 3 AO taps, none at reflection hits); the extra samples trace no bounce off surfaces reflecting <= 0.1"),
     ("fast-aa", "fast with a 0.15 px hit threshold and 4 samples where neighbours differ"),
 ];
 
@@ -132,6 +137,7 @@ impl RenderOptions {
                 shadow_max_step: 1.5,
                 ao_taps: 3,
                 reflection_ao: false,
+                aa_reflection_min: 0.1,
                 ..d
             }),
             "fast-aa" => Some(RenderOptions { aa: 4, hit_px: Some(0.15), ..fast }),

@@ -91,7 +91,7 @@ pub const FIELDS: &[FieldDoc] = &[
     field!(bands, 16, "64 spectrum bands, 4 per vec4", "frame.bands"),
     field!(relax, "over-relaxation omega, 1 = plain sphere tracing: x primary and reflection rays, y soft shadows, z cone prepass, w 0", "RenderOptions"),
     field!(cost, "x soft-shadow step cap, y AO taps (spread over the same 0.1..0.42 range), z AO at reflection hits 0/1, w largest soft-shadow step (world units)", "RenderOptions"),
-    field!(reflect, "x least reflectivity of a surface that traces a bounce (0.01 at the least), y reflection step cap, z reflection hit threshold as a multiple of the primary one (>= 1), w 0", "catalog look, RenderOptions"),
+    field!(reflect, "x least reflectivity of a surface that traces a bounce (0.01 at the least), y reflection step cap, z reflection hit threshold as a multiple of the primary one (>= 1), w least reflectivity of a surface whose bounce the aa pass's extra samples trace (0: the same as x)", "catalog look, RenderOptions"),
     field!(aa, "adaptive supersampling: x samples of a flagged pixel (1 = off), y contrast of tone-mapped luminance to a neighbour that flags it (< 0: every pixel), z relative step of hit distance that flags it, w 1 when AA is on (x > 1: the aa pass runs; 0: the small aa_copy pass does)", "RenderOptions"),
 ];
 
@@ -181,7 +181,7 @@ impl Globals {
 
         g.relax = [opts.omega.max(1.0), opts.shadow_omega.max(1.0), opts.cone_omega.max(1.0), 0.0];
         g.cost = [opts.shadow_steps.max(1) as f32, opts.ao_taps.max(1) as f32, flag(opts.reflection_ao), opts.shadow_max_step];
-        g.reflect = [opts.reflection_min, opts.reflection_steps.unwrap_or(max_steps / 2).max(1) as f32, opts.reflection_hit_scale.max(1.0), 0.0];
+        g.reflect = [opts.reflection_min, opts.reflection_steps.unwrap_or(max_steps / 2).max(1) as f32, opts.reflection_hit_scale.max(1.0), opts.aa_reflection_min.max(0.0)];
         g.aa = [opts.aa.max(1) as f32, opts.aa_contrast, opts.aa_depth, if opts.aa > 1 { 1.0 } else { 0.0 }];
 
         for (i, p) in scene.params.iter().take(MAX_PARAMS).enumerate() {

@@ -58,7 +58,7 @@ export const G = {
   relax: 160,
   /** x soft-shadow step cap, y AO taps (spread over the same 0.1..0.42 range), z AO at reflection hits 0/1, w largest soft-shadow step (world units). Source: RenderOptions. Bytes 656..672. */
   cost: 164,
-  /** x least reflectivity of a surface that traces a bounce (0.01 at the least), y reflection step cap, z reflection hit threshold as a multiple of the primary one (>= 1), w 0. Source: catalog look, RenderOptions. Bytes 672..688. */
+  /** x least reflectivity of a surface that traces a bounce (0.01 at the least), y reflection step cap, z reflection hit threshold as a multiple of the primary one (>= 1), w least reflectivity of a surface whose bounce the aa pass's extra samples trace (0: the same as x). Source: catalog look, RenderOptions. Bytes 672..688. */
   reflect: 168,
   /** adaptive supersampling: x samples of a flagged pixel (1 = off), y contrast of tone-mapped luminance to a neighbour that flags it (< 0: every pixel), z relative step of hit distance that flags it, w 1 when AA is on (x > 1: the aa pass runs; 0: the small aa_copy pass does). Source: RenderOptions. Bytes 688..704. */
   aa: 172,

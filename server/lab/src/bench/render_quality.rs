@@ -75,7 +75,9 @@ fn variants() -> Vec<Variant> {
     }
     out.push(v("AA + hit threshold", "AA 4 hit 0.25 px", RenderOptions { aa: 4, hit_px: Some(0.25), ..d.clone() }));
     let aa = RenderOptions::level("aa").expect("listed level");
-    out.push(v("aa flag contrast", "aa, contrast 0.2", RenderOptions { aa_contrast: 0.2, ..aa }));
+    out.push(v("aa flag contrast", "aa, contrast 0.2", RenderOptions { aa_contrast: 0.2, ..aa.clone() }));
+    out.push(v("aa samples' bounces", "aa samples reflect if > 0.1", RenderOptions { aa_reflection_min: 0.1, ..aa.clone() }));
+    out.push(v("aa samples' bounces", "aa samples never reflect", RenderOptions { aa_reflection_min: 1.0, ..aa.clone() }));
     out
 }
 
