@@ -20,22 +20,24 @@ export interface Level {
   ao: boolean;
   /** The cone prepass (at a few thousand pixels its dispatch costs more than it saves). */
   cone: boolean;
+  /** Samples in pixels whose neighbours differ (adaptive supersampling, the aa pass; 1 = off). */
+  aa: number;
 }
 
 /** From finest to coarsest; `medium` is the page's old fixed setting (scale 0.5, the scene's own look). */
 export const LADDER: readonly Level[] = [
-  { name: 'ultra', scale: 1.0, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true },
-  { name: 'high', scale: 0.75, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true },
-  { name: 'medium', scale: 0.5, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true },
-  { name: 'low', scale: 0.4, maxSteps: 128, hitPx: 1, reflections: 1, shadows: true, ao: false, cone: true },
-  { name: 'lower', scale: 0.3, maxSteps: 96, hitPx: 1.5, reflections: 0, shadows: false, ao: false, cone: true },
-  { name: 'minimal', scale: 0.2, maxSteps: 64, hitPx: 2, reflections: 0, shadows: false, ao: false, cone: false },
-  { name: 'lowest', scale: 0.12, maxSteps: 48, hitPx: 3, reflections: 0, shadows: false, ao: false, cone: false },
+  { name: 'ultra', scale: 1.0, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true, aa: 2 },
+  { name: 'high', scale: 0.75, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true, aa: 1 },
+  { name: 'medium', scale: 0.5, maxSteps: 1e9, hitPx: 0, reflections: 8, shadows: true, ao: true, cone: true, aa: 1 },
+  { name: 'low', scale: 0.4, maxSteps: 128, hitPx: 1, reflections: 1, shadows: true, ao: false, cone: true, aa: 1 },
+  { name: 'lower', scale: 0.3, maxSteps: 96, hitPx: 1.5, reflections: 0, shadows: false, ao: false, cone: true, aa: 1 },
+  { name: 'minimal', scale: 0.2, maxSteps: 64, hitPx: 2, reflections: 0, shadows: false, ao: false, cone: false, aa: 1 },
+  { name: 'lowest', scale: 0.12, maxSteps: 48, hitPx: 3, reflections: 0, shadows: false, ao: false, cone: false, aa: 1 },
 ];
 
 export const MEDIUM = LADDER.findIndex((l) => l.name === 'medium');
 
-/** Writes `level` over the Globals the server packed (march and shading fields only). */
+/** Writes `level` over the Globals the server packed (march, shading, cost and AA fields). */
 export function applyLevel(packed: Float32Array, level: Level): void {
   packed[G.march + 0] = Math.min(packed[G.march + 0], level.maxSteps);
   packed[G.march + 1] = Math.max(packed[G.march + 1], level.hitPx);
@@ -43,6 +45,21 @@ export function applyLevel(packed: Float32Array, level: Level): void {
   if (!level.shadows) packed[G.shading + 1] = 0;
   if (!level.ao) packed[G.shading + 2] = 0;
   if (!level.cone) packed[G.cone + 1] = 0;
+  // Every level takes the headless `aa` level's savings that do not show (docs/render.md,
+  // "Quality switches": mean FLIP within a few % each): shadow and cone rays over-relaxed by
+  // 1.6, at most 32 shadow steps of up to 1.5, 3 AO taps and none at reflection hits.
+  packed[G.relax + 1] = Math.max(packed[G.relax + 1], 1.6);
+  packed[G.relax + 2] = Math.max(packed[G.relax + 2], 1.6);
+  packed[G.cost + 0] = Math.min(packed[G.cost + 0], 32);
+  packed[G.cost + 1] = Math.min(packed[G.cost + 1], 3);
+  packed[G.cost + 2] = 0;
+  packed[G.cost + 3] = Math.max(packed[G.cost + 3], 1.5);
+  // AA is the ladder's: on at the finest level only (the aa pass costs 1.2-1.7x a frame on
+  // lavapipe, docs/render.md), its extra samples tracing no bounce off surfaces reflecting
+  // <= 0.1 (the headless `aa` level's saving).
+  packed[G.aa + 0] = Math.max(level.aa, 1);
+  packed[G.aa + 3] = level.aa > 1 ? 1 : 0;
+  if (level.aa > 1) packed[G.reflect + 3] = Math.max(packed[G.reflect + 3], 0.1);
 }
 
 export interface ControllerOptions {

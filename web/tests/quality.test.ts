@@ -93,7 +93,7 @@ describe('quality controller', () => {
     for (let i = 1; i < changes.length; i++) expect(changes[i].t - changes[i - 1].t).toBeGreaterThanOrEqual(c.opts.holdMs);
   });
 
-  it('applies a level to the packed Globals: caps steps and bounces, floors the hit threshold, turns shading off', () => {
+  it('applies a level to the packed Globals: caps steps and bounces, floors the hit threshold, turns shading off, AA at the finest level only', () => {
     const packed = new Float32Array(GLOBALS_FLOATS);
     packed[G.march + 0] = 300;
     packed[G.march + 1] = 0.5;
@@ -104,14 +104,30 @@ describe('quality controller', () => {
     const lowest = LADDER[LADDER.length - 1];
     applyLevel(packed, lowest);
     expect([packed[G.march], packed[G.march + 1], packed[G.shading], packed[G.shading + 1], packed[G.shading + 2], packed[G.cone + 1]]).toEqual([lowest.maxSteps, lowest.hitPx, 0, 0, 0, 0]);
-    // The finest level leaves the scene's own look alone.
+    expect([packed[G.aa], packed[G.aa + 3]]).toEqual([1, 0]);
+    // The finest level leaves the scene's own look alone but for the savings that do not
+    // show, and adds 2 samples where neighbours differ (no bounce off surfaces <= 0.1).
     const own = new Float32Array(GLOBALS_FLOATS);
     own[G.march] = 300;
     own[G.march + 1] = 0.5;
     own[G.shading + 1] = 1;
     own[G.cone + 1] = 1;
+    own[G.aa] = 1;
+    own[G.aa + 1] = 0.1;
+    own[G.aa + 2] = 0.1;
+    own[G.relax + 1] = 1;
+    own[G.relax + 2] = 1;
+    own[G.cost + 0] = 48;
+    own[G.cost + 1] = 5;
+    own[G.cost + 2] = 1;
+    own[G.cost + 3] = 0.5;
     const before = own.slice();
     applyLevel(own, LADDER[0]);
+    before.set([1.6, 1.6], G.relax + 1);
+    before.set([32, 3, 0, 1.5], G.cost);
+    before[G.aa] = 2;
+    before[G.aa + 3] = 1;
+    before[G.reflect + 3] = 0.1;
     expect(own).toEqual(before);
   });
 });

@@ -76,7 +76,9 @@ fn variants() -> Vec<Variant> {
     out.push(v("AA + hit threshold", "AA 4 hit 0.25 px", RenderOptions { aa: 4, hit_px: Some(0.25), ..d.clone() }));
     let aa = RenderOptions::level("aa").expect("listed level");
     out.push(v("aa flag contrast", "aa, contrast 0.2", RenderOptions { aa_contrast: 0.2, ..aa.clone() }));
-    out.push(v("aa samples' bounces", "aa samples reflect if > 0.1", RenderOptions { aa_reflection_min: 0.1, ..aa.clone() }));
+    // The aa level's extra samples skip bounces off surfaces reflecting <= 0.1; against it,
+    // samples that reflect wherever the centre ray does, and samples that never reflect.
+    out.push(v("aa samples' bounces", "aa samples reflect all", RenderOptions { aa_reflection_min: 0.0, ..aa.clone() }));
     out.push(v("aa samples' bounces", "aa samples never reflect", RenderOptions { aa_reflection_min: 1.0, ..aa.clone() }));
     out
 }
