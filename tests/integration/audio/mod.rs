@@ -1,6 +1,7 @@
 mod analyzer;
 mod bass_phase;
 mod cli;
+mod corpus_cases;
 mod decode;
 mod harmony;
 mod memory;
