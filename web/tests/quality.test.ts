@@ -94,40 +94,32 @@ describe('quality controller', () => {
   });
 
   it('applies a level to the packed Globals: caps steps and bounces, floors the hit threshold, turns shading off, AA at the finest level only', () => {
-    const packed = new Float32Array(GLOBALS_FLOATS);
-    packed[G.march + 0] = 300;
-    packed[G.march + 1] = 0.5;
-    packed[G.shading + 0] = 2;
-    packed[G.shading + 1] = 1;
-    packed[G.shading + 2] = 1;
-    packed[G.cone + 1] = 1;
+    // The fields a level touches, as the server packs them with the default RenderOptions.
+    const serverPacked = (): Float32Array => {
+      const p = new Float32Array(GLOBALS_FLOATS);
+      p.set([300, 0.5], G.march);
+      p.set([2, 1, 1], G.shading);
+      p[G.cone + 1] = 1;
+      p.set([1, 1], G.relax + 1);
+      p.set([48, 5, 1, 0.5], G.cost);
+      p.set([1, 0.1, 0.1, 0], G.aa);
+      return p;
+    };
+    const packed = serverPacked();
     const lowest = LADDER[LADDER.length - 1];
     applyLevel(packed, lowest);
     expect([packed[G.march], packed[G.march + 1], packed[G.shading], packed[G.shading + 1], packed[G.shading + 2], packed[G.cone + 1]]).toEqual([lowest.maxSteps, lowest.hitPx, 0, 0, 0, 0]);
     expect([packed[G.aa], packed[G.aa + 3]]).toEqual([1, 0]);
     // The finest level leaves the scene's own look alone but for the savings that do not
     // show, and adds 2 samples where neighbours differ (no bounce off surfaces <= 0.1).
-    const own = new Float32Array(GLOBALS_FLOATS);
-    own[G.march] = 300;
-    own[G.march + 1] = 0.5;
-    own[G.shading + 1] = 1;
-    own[G.cone + 1] = 1;
-    own[G.aa] = 1;
-    own[G.aa + 1] = 0.1;
-    own[G.aa + 2] = 0.1;
-    own[G.relax + 1] = 1;
-    own[G.relax + 2] = 1;
-    own[G.cost + 0] = 48;
-    own[G.cost + 1] = 5;
-    own[G.cost + 2] = 1;
-    own[G.cost + 3] = 0.5;
-    const before = own.slice();
+    const own = serverPacked();
+    const expected = own.slice();
     applyLevel(own, LADDER[0]);
-    before.set([1.6, 1.6], G.relax + 1);
-    before.set([32, 3, 0, 1.5], G.cost);
-    before[G.aa] = 2;
-    before[G.aa + 3] = 1;
-    before[G.reflect + 3] = 0.1;
-    expect(own).toEqual(before);
+    expected.set([1.6, 1.6], G.relax + 1);
+    expected.set([32, 3, 0, 1.5], G.cost);
+    expected[G.aa] = 2;
+    expected[G.aa + 3] = 1;
+    expected[G.reflect + 3] = 0.1;
+    expect(own).toEqual(expected);
   });
 });
