@@ -5,15 +5,15 @@ A few pieces of the development corpus, built the way scripts/corpus/build.py bu
 (the same MIDI, truth and fluidsynth rendering) but on their own: no music21 survey, so the
 tests need a few seconds per piece rather than the corpus's minutes. Every case is a piece
 of the corpus's *tune* half (tests/data/corpus/manifest.json: split "tune"), so a test
-failure sends whoever fixes it to material the report half does not hold. The bowed strings are rendered with the three corpus soundfonts
-(TimGM6mb, MuseScore General, OPL3), the minor-key pieces with TimGM6mb, into
-tests/data/generated/corpus-cases/ (gitignored; a case whose WAVs and truth exist is not
-made again).
+failure sends whoever fixes it to material the report half does not hold. The bowed
+strings are rendered with the three corpus soundfonts (TimGM6mb, MuseScore General, OPL3),
+the minor-key pieces with TimGM6mb, into tests/data/generated/corpus-cases/ (gitignored; a
+case whose WAVs and truth exist is not made again).
 
     python3 scripts/corpus/cases.py
 
-Prints one line per rendering: `id<TAB>kind<TAB>soundfont<TAB>wav<TAB>truth json`, paths relative to the
-repository.
+Prints one line per rendering: `id<TAB>kind<TAB>soundfont<TAB>wav<TAB>truth json`, paths
+relative to the repository.
 """
 import pathlib
 import sys

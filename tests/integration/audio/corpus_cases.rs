@@ -1,7 +1,8 @@
 //! Failure kinds of issue 21 on corpus material: bowed strings (soft attacks: onsets missed
 //! or late) and keys in minor (fifth and relative errors). The pieces are the development
 //! corpus's own, tune half only (scripts/corpus/cases.py builds them the way
-//! scripts/corpus/build.py does, bit for bit, in seconds: TimGM6mb, the first 30 s).
+//! scripts/corpus/build.py does, bit for bit, in seconds: the first 30 s, the quartets under
+//! the three corpus soundfonts, the rest under TimGM6mb).
 //! Each test prints its table; the floors pin what the analyser does today, the targets are
 //! the issue's (docs/analysis.md reports the whole corpus).
 
@@ -101,7 +102,8 @@ fn bowed_strings_onsets_on_corpus_quartets() {
 /// Floors under what these renderings gave in session 24, to catch a regression: onset F
 /// 0.987 / 0.531 / 0.640 and 0.842 / 0.309 / 0.660 (TimGM6mb / MuseScore / OPL3; aubio on the
 /// corpus run: 0.459 / 0.220 / 0.236 and 0.309 / 0.067 / 0.348), mean 0.661; matched onsets
-/// 7-31 ms late (median) where the grooves' are 2-7 ms: the soft attack is found late, and
+/// 7-31 ms late (median) where the other cases' (five grooves and a chorale) are 2-7 ms: the
+/// soft attack is found late, and
 /// under MuseScore's strings half of them not at all. The issue's onset target (0.80) is for
 /// music outside bowed strings; these floors are not a target.
 const FLOOR_BOWED_F: f64 = 0.25;
