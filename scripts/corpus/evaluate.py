@@ -369,6 +369,11 @@ def report(pieces, scores, tools, info, invariance=True):
     return "\n".join(L)
 
 
+def corpus_scores(p, scores, tool):
+    """`tool`'s scores on piece `p`'s corpus renderings (the soundfonts of its "files")."""
+    return [scores[(p["id"], sf)][tool] for sf in p["files"] if tool in scores.get((p["id"], sf), {})]
+
+
 def heldout_report(pieces, scores, tools, info):
     """The FluidR3_GM renderings: the usual report over them alone, then the gap to the same
     pieces' corpus renderings (the three soundfonts some settings were chosen on)."""
@@ -390,7 +395,7 @@ def heldout_report(pieces, scores, tools, info):
             for p in pieces:
                 if p["split"] != split or tool not in held.get((p["id"], HELDOUT), {}):
                     continue
-                cs = [scores[(p["id"], sf)][tool] for sf in p["files"] if tool in scores.get((p["id"], sf), {})]
+                cs = corpus_scores(p, scores, tool)
                 if cs:
                     per.append((cs, held[(p["id"], HELDOUT)][tool]))
             if not per:
@@ -411,7 +416,7 @@ def heldout_report(pieces, scores, tools, info):
             worst = []
             for p in pieces:
                 h = held.get((p["id"], HELDOUT), {}).get("raybeat")
-                cs = [scores[(p["id"], sf)]["raybeat"] for sf in p["files"] if "raybeat" in scores.get((p["id"], sf), {})]
+                cs = corpus_scores(p, scores, "raybeat")
                 if p["split"] != split or h is None or not cs:
                     continue
                 n += 1

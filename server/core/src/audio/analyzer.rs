@@ -228,8 +228,10 @@ impl Analyzer {
         let ring_len = cfg.fft_size.max(onset.window()).max(harmony.window()).next_power_of_two();
         let hop_s = hop as f64 / sample_rate as f64;
         let tempo = TempoEstimator::new(1.0 / hop_s, cfg.tempo);
-        let beat = BeatTracker::new(hop_s, onset.time_offset_s(), 60.0 / cfg.tempo.min_bpm.min(30.0) as f64, cfg.beat);
-        let bass_phase = BassPhase::new(hop_s, onset.time_offset_s(), 60.0 / cfg.tempo.min_bpm.min(30.0) as f64, cfg.bass_phase);
+        // the longest beat period either history must hold (30 BPM at least)
+        let max_period_s = 60.0 / cfg.tempo.min_bpm.min(30.0) as f64;
+        let beat = BeatTracker::new(hop_s, onset.time_offset_s(), max_period_s, cfg.beat);
+        let bass_phase = BassPhase::new(hop_s, onset.time_offset_s(), max_period_s, cfg.bass_phase);
         let bin_hz = sample_rate as f32 / cfg.fft_size as f32;
         let nyq_bin = cfg.fft_size / 2 + 1;
         let group_bins = GROUP_RANGES_HZ.map(|(lo, hi)| {
