@@ -28,7 +28,8 @@ struct Globals {
     relax: vec4<f32>,          // over-relaxation omega (1 = plain steps): x primary and reflection rays, y soft shadows, z cone prepass, w 0
     cost: vec4<f32>,           // x soft-shadow step cap, y AO taps, z AO at reflection hits 0/1, w largest soft-shadow step (world units)
     reflect: vec4<f32>,        // x least reflectivity that traces a bounce, y reflection step cap, z reflection hit threshold / primary one (>= 1), w 0
-    aa: vec4<f32>,             // adaptive supersampling: x samples per flagged pixel (1 = off), y contrast that flags a pixel (< 0: every pixel), z relative depth step that flags it, w 0
+    aa: vec4<f32>,             // adaptive supersampling: x samples per flagged pixel (1 = off), y contrast that flags a pixel (< 0: every pixel), z relative depth step that flags it, w 1 when AA is on
+    aa_range: vec4<f32>,       // extra samples this dispatch of the aa pass traces: x first (1 = from the centre ray), y one past the last (= aa.x: write the mean), zw 0
 }
 
 @group(0) @binding(0) var<uniform> globals: Globals;

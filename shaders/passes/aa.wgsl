@@ -2,7 +2,7 @@
 // pixel centre; here a pixel whose tone-mapped luminance or primary hit distance differs
 // from one of its 4 neighbours by more than the thresholds (an edge, a silhouette, fine
 // detail) traces globals.aa.x - 1 more rays spread over the pixel and stores the mean
-// (a box filter). Other pixels are copied. With AA off (aa.x = 1, aa.w = 0) this pass does not
+// (a box filter), over one or more dispatches (globals.aa_range). Other pixels are copied. With AA off (aa.x = 1, aa.w = 0) this pass does not
 // run at all: passes/aa_copy.wgsl, a small module, copies instead. With a
 // negative contrast threshold every pixel is supersampled: the converged reference.
 // Alpha stays the centre ray's hit distance, so what reads it (bloom, tests) sees the
@@ -11,6 +11,9 @@
 @group(0) @binding(1) var hdr_in: texture_2d<f32>;
 @group(0) @binding(3) var hdr_aa_out: texture_storage_2d<rgba16float, write>;
 @group(0) @binding(4) var<storage, read> aa_cone_in: array<f32>;
+// Running sum of a flagged pixel's samples (rgb; a unused) between the dispatches that share
+// its samples (globals.aa_range), y * width + x.
+@group(0) @binding(5) var<storage, read_write> aa_sum: array<vec4<f32>>;
 
 // Sample k of a pixel, in pixel units from its corner: sample 0 is the centre (the march
 // pass's ray), the rest follow the R2 sequence (Roberts 2018), well spread for any count.
@@ -59,10 +62,24 @@ fn aa_main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocat
                     t_start = aa_cone_in[(gid.y / tile) * tiles_x + gid.x / tile];
                 }
                 g_count_rays = false;
+                // This dispatch traces samples [first, end) of the pixel. Why not all at once:
+                // lavapipe ends every loop of an invocation once 65535 loop iterations have run
+                // in it (all loops together, per group of 8 lanes), which cut a 16-sample
+                // reference pixel short, differently with different neighbours in its lane
+                // group. The renderer splits the samples (RenderOptions::aa_chunk).
+                let first = max(u32(globals.aa_range.x), 1u);
+                let end = min(u32(globals.aa_range.y), samples);
+                let slot = gid.y * w + gid.x;
                 var sum = c.rgb;
-                for (var k = 1u; k < samples; k = k + 1u) {
+                if (first > 1u) {
+                    sum = aa_sum[slot].rgb;
+                }
+                for (var k = first; k < end; k = k + 1u) {
                     let ray = camera_ray(vec2<f32>(gid.xy) + aa_offset(k));
                     sum = sum + clamp(render_ray(ray, t_start).rgb, vec3<f32>(0.0), vec3<f32>(60000.0));
+                }
+                if (end < samples) {
+                    aa_sum[slot] = vec4<f32>(sum, 0.0);
                 }
                 c = vec4<f32>(sum / f32(samples), c.a);
             }

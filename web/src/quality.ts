@@ -59,6 +59,10 @@ export function applyLevel(packed: Float32Array, level: Level): void {
   // <= 0.1 (the headless `aa` level's saving).
   packed[G.aa + 0] = Math.max(level.aa, 1);
   packed[G.aa + 3] = level.aa > 1 ? 1 : 0;
+  // Every extra sample in one dispatch: the ladder's few never outrun a loop budget
+  // (RenderOptions::aa_chunk splits more on the headless side).
+  packed[G.aa_range + 0] = 1;
+  packed[G.aa_range + 1] = Math.max(level.aa, 1);
   if (level.aa > 1) packed[G.reflect + 3] = Math.max(packed[G.reflect + 3], 0.1);
 }
 

@@ -124,6 +124,7 @@ interface Targets {
   cone: GPUBuffer;
   hdr: GPUTexture;
   hdrAa: GPUTexture;
+  aaSum: GPUBuffer;
   down: GPUTexture[];
   up: GPUTexture[];
   ldr: GPUTexture;
@@ -236,7 +237,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
   let targets: Targets | undefined;
   const ensureTargets = (width: number, height: number): Targets => {
     if (targets && targets.width === width && targets.height === height) return targets;
-    if (targets) [targets.hdr, targets.hdrAa, targets.ldr, ...targets.down, ...targets.up].forEach((t) => t.destroy());
+    if (targets) [targets.hdr, targets.hdrAa, targets.ldr, ...targets.down, ...targets.up, targets.cone, targets.aaSum].forEach((t) => t.destroy());
     const down: GPUTexture[] = [];
     let w = ceilDiv(width, 2);
     let h = ceilDiv(height, 2);
@@ -253,6 +254,10 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
       cone: device.createBuffer({ size: 4 * width * height, usage: GPUBufferUsage.STORAGE }),
       hdr: tex(width, height, 'rgba16float'),
       hdrAa: tex(width, height, 'rgba16float'),
+      // The aa pass's running sums between its dispatches (manifest aa_sum): bound because the
+      // aa module declares it; the page's levels trace a pixel's samples in one dispatch, so
+      // the shader never reads or writes it here.
+      aaSum: device.createBuffer({ size: 16 * width * height, usage: GPUBufferUsage.STORAGE }),
       down,
       up,
       ldr: tex(width, height, 'rgba8unorm', GPUTextureUsage.COPY_SRC),
@@ -267,6 +272,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     cone: { buffer: t.cone },
     hdr: { textures: [t.hdr] },
     hdr_aa: { textures: [t.hdrAa] },
+    aa_sum: { buffer: t.aaSum },
     bloom_down: { textures: t.down },
     bloom_up: { textures: t.up },
     ldr: { textures: [t.ldr] },

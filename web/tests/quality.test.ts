@@ -103,13 +103,14 @@ describe('quality controller', () => {
       p.set([1, 1], G.relax + 1);
       p.set([48, 5, 1, 0.5], G.cost);
       p.set([1, 0.1, 0.1, 0], G.aa);
+      p.set([1, 1], G.aa_range);
       return p;
     };
     const packed = serverPacked();
     const lowest = LADDER[LADDER.length - 1];
     applyLevel(packed, lowest);
     expect([packed[G.march], packed[G.march + 1], packed[G.shading], packed[G.shading + 1], packed[G.shading + 2], packed[G.cone + 1]]).toEqual([lowest.maxSteps, lowest.hitPx, 0, 0, 0, 0]);
-    expect([packed[G.aa], packed[G.aa + 3]]).toEqual([1, 0]);
+    expect([packed[G.aa], packed[G.aa + 3], packed[G.aa_range], packed[G.aa_range + 1]]).toEqual([1, 0, 1, 1]);
     // The finest level leaves the scene's own look alone but for the savings that do not
     // show, and adds 2 samples where neighbours differ (no bounce off surfaces <= 0.1).
     const own = serverPacked();
@@ -119,6 +120,7 @@ describe('quality controller', () => {
     expected.set([32, 3, 0, 1.5], G.cost);
     expected[G.aa] = 2;
     expected[G.aa + 3] = 1;
+    expected[G.aa_range + 1] = 2; // both samples' ray in one dispatch: [1, 2)
     expected[G.reflect + 3] = 0.1;
     expect(own).toEqual(expected);
   });

@@ -57,6 +57,13 @@ pub struct RenderOptions {
     /// most this (0: the same surfaces as the pixel-centre ray). A sample weighs 1/N of its
     /// pixel and a bounce its reflectivity of that, at about the primary ray's cost.
     pub aa_reflection_min: f32,
+    /// At most this many of a pixel's extra samples per dispatch of the aa pass; more run as
+    /// further dispatches, summed exactly (the same image for any chunk). Why: lavapipe
+    /// (llvmpipe) ends every loop of a shader invocation once 65535 loop iterations have run
+    /// in it, all loops together, per group of 8 lanes (gallivm's LP_MAX_TGSI_LOOP_ITERATIONS).
+    /// A 16-sample menger pixel of the converged reference ran past that: it came out cut
+    /// short, and differently with different pixels beside it in its lane group.
+    pub aa_chunk: u32,
     pub bloom: bool,
     /// Also read back the HDR buffer (rgba16float as f32; alpha = primary hit distance, -1 miss).
     pub read_hdr: bool,
@@ -93,6 +100,7 @@ impl Default for RenderOptions {
             aa_contrast: 0.1,
             aa_depth: 0.1,
             aa_reflection_min: 0.0,
+            aa_chunk: 3,
             bloom: true,
             read_hdr: false,
             read_cone: false,

@@ -402,6 +402,12 @@ impl Renderer {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
+        let aa_sum = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("aa sample sums"),
+            size: 16 * width as u64 * height as u64,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
         let ldr_row = align_row(width * 4);
         let hdr_row = align_row(width * 8);
         let readback = |label: &str, bytes: u64| {
@@ -421,6 +427,7 @@ impl Renderer {
             ("cone".to_string(), Bound::Buffer(cone)),
             ("hdr".to_string(), Bound::Textures(vec![hdr])),
             ("hdr_aa".to_string(), Bound::Textures(vec![hdr_aa])),
+            ("aa_sum".to_string(), Bound::Buffer(aa_sum)),
             ("bloom_down".to_string(), Bound::Textures(down)),
             ("bloom_up".to_string(), Bound::Textures(up)),
             ("ldr".to_string(), Bound::Textures(vec![ldr])),
@@ -464,15 +471,26 @@ impl Renderer {
             keys.push(self.ensure_pipeline(pass, &def)?);
         }
         self.ensure_targets(width, height, opts.cone_tile)?;
-        let globals = Globals::new(frame, &def, width, height, opts);
+        let mut globals = Globals::new(frame, &def, width, height, opts);
+        // The aa pass's extra samples (1..aa) in dispatches of at most `aa_chunk` each: one
+        // invocation tracing many samples outruns lavapipe's per-invocation loop budget
+        // (RenderOptions::aa_chunk). Each further dispatch is its own submit, after its
+        // aa_range is written; the passes after aa run with the last.
+        let chunk = opts.aa_chunk.max(1);
+        let ranges: Vec<[u32; 2]> = (1..opts.aa).step_by(chunk as usize).map(|k| [k, (k + chunk).min(opts.aa)]).collect();
+        let aa_index = m.passes.iter().position(|p| p.name == "aa").ok_or_else(|| Error::Internal("the manifest has no aa pass".into()))?;
+        if let Some([a, b]) = ranges.first() {
+            globals.aa_range = [*a as f32, *b as f32, 0.0, 0.0];
+        }
         self.queue.write_buffer(&self.globals, 0, globals.as_bytes());
         self.queue.write_buffer(&self.stats, 0, &[0u8; STATS_BYTES as usize]);
 
         let t = self.targets.as_ref().expect("targets just ensured");
-        let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        {
+        let start = Instant::now();
+        // Passes [from, to) of the manifest, those whose `when` holds, into one compute pass.
+        let encode = |enc: &mut wgpu::CommandEncoder, globals: &Globals, from: usize, to: usize| -> Result<()> {
             let mut cp = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("frame"), timestamp_writes: None });
-            for ((pass, key), steps) in m.passes.iter().zip(&keys).zip(&t.steps) {
+            for ((pass, key), steps) in m.passes.iter().zip(&keys).zip(&t.steps).take(to).skip(from) {
                 if let Some(w) = &pass.when {
                     if globals.component(&w.globals, w.component)? != w.equals {
                         continue;
@@ -484,6 +502,27 @@ impl Renderer {
                     cp.dispatch_workgroups(*x, *y, *z);
                 }
             }
+            Ok(())
+        };
+        let new_encoder = || self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        let mut enc = new_encoder();
+        if ranges.len() > 1 {
+            encode(&mut enc, &globals, 0, aa_index + 1)?;
+            self.queue.submit([enc.finish()]);
+            for [a, b] in &ranges[1..ranges.len() - 1] {
+                globals.aa_range = [*a as f32, *b as f32, 0.0, 0.0];
+                self.queue.write_buffer(&self.globals, 0, globals.as_bytes());
+                let mut e = new_encoder();
+                encode(&mut e, &globals, aa_index, aa_index + 1)?;
+                self.queue.submit([e.finish()]);
+            }
+            let [a, b] = ranges[ranges.len() - 1];
+            globals.aa_range = [a as f32, b as f32, 0.0, 0.0];
+            self.queue.write_buffer(&self.globals, 0, globals.as_bytes());
+            enc = new_encoder();
+            encode(&mut enc, &globals, aa_index, m.passes.len())?;
+        } else {
+            encode(&mut enc, &globals, 0, m.passes.len())?;
         }
         let extent = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let copy = |enc: &mut wgpu::CommandEncoder, tex: &wgpu::Texture, buf: &wgpu::Buffer, row: u32| {
@@ -507,7 +546,6 @@ impl Renderer {
             enc.copy_buffer_to_buffer(cone, 0, &t.cone_read, 0, cone.size());
         }
         enc.copy_buffer_to_buffer(&self.stats, 0, &self.stats_read, 0, STATS_BYTES);
-        let start = Instant::now();
         self.queue.submit([enc.finish()]);
 
         let ldr_bytes = self.read_buffer(&t.ldr_read)?;

@@ -42,6 +42,7 @@ pub struct Globals {
     pub cost: [f32; 4],
     pub reflect: [f32; 4],
     pub aa: [f32; 4],
+    pub aa_range: [f32; 4],
 }
 
 /// One documented field: name as in WGSL, byte offset and size, meaning per component,
@@ -93,6 +94,7 @@ pub const FIELDS: &[FieldDoc] = &[
     field!(cost, "x soft-shadow step cap, y AO taps (spread over the same 0.1..0.42 range), z AO at reflection hits 0/1, w largest soft-shadow step (world units)", "RenderOptions"),
     field!(reflect, "x least reflectivity of a surface that traces a bounce (0.01 at the least), y reflection step cap, z reflection hit threshold as a multiple of the primary one (>= 1), w least reflectivity of a surface whose bounce the aa pass's extra samples trace (0: the same as x)", "catalog look, RenderOptions"),
     field!(aa, "adaptive supersampling: x samples of a flagged pixel (1 = off), y contrast of tone-mapped luminance to a neighbour that flags it (< 0: every pixel), z relative step of hit distance that flags it, w 1 when AA is on (x > 1: the aa pass runs; 0: the small aa_copy pass does)", "RenderOptions"),
+    field!(aa_range, "the extra samples one dispatch of the aa pass traces: x the first (1: it starts from the centre ray; more: from the running sum in aa_sum), y one past the last (= aa.x: it writes the mean to hdr_aa), zw 0", "Renderer::render (RenderOptions::aa_chunk)"),
 ];
 
 fn finite_or(v: f32, fallback: f32) -> f32 {
@@ -183,6 +185,8 @@ impl Globals {
         g.cost = [opts.shadow_steps.max(1) as f32, opts.ao_taps.max(1) as f32, flag(opts.reflection_ao), opts.shadow_max_step];
         g.reflect = [opts.reflection_min, opts.reflection_steps.unwrap_or(max_steps / 2).max(1) as f32, opts.reflection_hit_scale.max(1.0), opts.aa_reflection_min.max(0.0)];
         g.aa = [opts.aa.max(1) as f32, opts.aa_contrast, opts.aa_depth, if opts.aa > 1 { 1.0 } else { 0.0 }];
+        // All extra samples in one dispatch; Renderer::render splits them (RenderOptions::aa_chunk).
+        g.aa_range = [1.0, opts.aa.max(1) as f32, 0.0, 0.0];
 
         for (i, p) in scene.params.iter().take(MAX_PARAMS).enumerate() {
             let v = frame.params.get(&p.name).copied().filter(|v| v.is_finite()).unwrap_or(p.default);

@@ -1,6 +1,7 @@
 //! Issue 20's quality switches do what their names say, read from the exact evaluation
 //! counts: the aa pass's extra samples skip the bounces of surfaces reflecting at most
-//! `aa_reflection_min` (menger reflects 0.08; the lattice's rods 0.15 and spheres 0.35).
+//! `aa_reflection_min` (menger reflects 0.08; the lattice's rods 0.15 and spheres 0.35), and
+//! a pixel's samples split over several dispatches (`aa_chunk`) sum to the same image.
 
 use crate::support::render as support;
 
@@ -36,4 +37,51 @@ fn extra_aa_samples_skip_only_the_bounces_below_their_reflectivity_floor() {
         // The primary rays of the samples are traced either way.
         assert_eq!(floor.primary, all.primary, "{scene}");
     }
+}
+
+/// The converged reference's settings (server/lab's `reference_options`, menger's step
+/// scale): 16 samples in every pixel, 1024 small steps, a fine hit threshold.
+fn reference_like(aa_chunk: u32) -> RenderOptions {
+    RenderOptions {
+        cone: false,
+        max_steps: Some(1024),
+        hit_px: Some(0.1),
+        step_scale: Some(0.25),
+        omega: 1.0,
+        shadow_omega: 1.0,
+        cone_omega: 1.0,
+        shadow_steps: 512,
+        shadow_max_step: 0.1,
+        aa: 16,
+        aa_contrast: -1.0,
+        aa_chunk,
+        ..Default::default()
+    }
+}
+
+/// Why `aa_chunk` exists: lavapipe ends all loops of an invocation once 65535 iterations have
+/// run in it (per group of 8 lanes), which cut 16-sample menger pixels short. Traced one
+/// sample per dispatch or three (the default), the image and every evaluation count are the
+/// same: the running sum carries exactly between dispatches. The 15-at-once count is printed
+/// beside them (on lavapipe it is lower: evaluations that never ran), not asserted, since the
+/// budget is one adapter's.
+#[test]
+fn aa_samples_split_over_dispatches_give_the_same_image_and_counts() {
+    let Some(mut r) = renderer() else { return };
+    let (w, h) = (64, 36);
+    let f = frame("menger", 4.0);
+    let one = r.render("menger", &f, w, h, &reference_like(1)).unwrap();
+    let three = r.render("menger", &f, w, h, &reference_like(3)).unwrap();
+    let all = r.render("menger", &f, w, h, &reference_like(15)).unwrap();
+    let differ = one.rgba.chunks(4).zip(all.rgba.chunks(4)).filter(|(a, b)| a != b).count();
+    eprintln!(
+        "menger 16 samples, {w}x{h}: evaluations per pixel, 1 sample a dispatch {:.1}, 3 {:.1}, 15 {:.1} ({differ} pixels differ)",
+        one.stats.total_per_pixel(),
+        three.stats.total_per_pixel(),
+        all.stats.total_per_pixel()
+    );
+    assert_eq!(one.stats, three.stats, "evaluation counts");
+    assert!(one.rgba == three.rgba, "the image: 1 against 3 samples a dispatch");
+    // The split changed nothing but the dispatches: the default chunk runs 16 samples in 5.
+    assert!(one.stats.primary > 15 * (w * h) as u64, "every pixel traced its 15 extra samples");
 }

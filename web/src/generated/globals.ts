@@ -3,10 +3,10 @@
 // packed[G.cam_up + 3] is cam_up.w.
 
 /** Size of the Globals block in bytes. */
-export const GLOBALS_SIZE = 704;
+export const GLOBALS_SIZE = 720;
 
 /** Floats in the Globals block. */
-export const GLOBALS_FLOATS = 176;
+export const GLOBALS_FLOATS = 180;
 
 /** First float index of each field (its byte offset / 4). */
 export const G = {
@@ -62,6 +62,8 @@ export const G = {
   reflect: 168,
   /** adaptive supersampling: x samples of a flagged pixel (1 = off), y contrast of tone-mapped luminance to a neighbour that flags it (< 0: every pixel), z relative step of hit distance that flags it, w 1 when AA is on (x > 1: the aa pass runs; 0: the small aa_copy pass does). Source: RenderOptions. Bytes 688..704. */
   aa: 172,
+  /** the extra samples one dispatch of the aa pass traces: x the first (1: it starts from the centre ray; more: from the running sum in aa_sum), y one past the last (= aa.x: it writes the mean to hdr_aa), zw 0. Source: Renderer::render (RenderOptions::aa_chunk). Bytes 704..720. */
+  aa_range: 176,
 } as const;
 
 /** Length of each field in floats. */
@@ -92,6 +94,7 @@ export const G_FLOATS = {
   cost: 4,
   reflect: 4,
   aa: 4,
+  aa_range: 4,
 } as const;
 
 /** A Globals field name. */
