@@ -29,7 +29,7 @@ interface Pass {
   workgroup: [number, number, number];
   when?: { globals: string; component: number; equals?: number };
   repeat?: { over: string; from: number; order: 'ascending' | 'descending' };
-  dispatch: { size_of: ResourceRef } | { given: string };
+  dispatch: { size_of: ResourceRef } | { given: string } | { indirect: ResourceRef };
   bindings: Binding[];
 }
 interface ResourceDef { type: string; size?: unknown; grid?: string; levels?: { of: string; minus: number } }
@@ -125,6 +125,8 @@ interface Targets {
   hdr: GPUTexture;
   hdrAa: GPUTexture;
   aaSum: GPUBuffer;
+  aaList: GPUBuffer;
+  aaArgs: GPUBuffer;
   down: GPUTexture[];
   up: GPUTexture[];
   ldr: GPUTexture;
@@ -237,7 +239,7 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
   let targets: Targets | undefined;
   const ensureTargets = (width: number, height: number): Targets => {
     if (targets && targets.width === width && targets.height === height) return targets;
-    if (targets) [targets.hdr, targets.hdrAa, targets.ldr, ...targets.down, ...targets.up, targets.cone, targets.aaSum].forEach((t) => t.destroy());
+    if (targets) [targets.hdr, targets.hdrAa, targets.ldr, ...targets.down, ...targets.up, targets.cone, targets.aaSum, targets.aaList, targets.aaArgs].forEach((t) => t.destroy());
     const down: GPUTexture[] = [];
     let w = ceilDiv(width, 2);
     let h = ceilDiv(height, 2);
@@ -258,6 +260,10 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
       // aa module declares it; the page's levels trace a pixel's samples in one dispatch, so
       // the shader never reads or writes it here.
       aaSum: device.createBuffer({ size: 16 * width * height, usage: GPUBufferUsage.STORAGE }),
+      // The pixels aa_flag lists and the aa pass's indirect dispatch over them (manifest
+      // aa_list, aa_args), reset before each frame in encodePasses.
+      aaList: device.createBuffer({ size: 4 * (1 + width * height), usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST }),
+      aaArgs: device.createBuffer({ size: 16, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.INDIRECT | GPUBufferUsage.COPY_DST }),
       down,
       up,
       ldr: tex(width, height, 'rgba8unorm', GPUTextureUsage.COPY_SRC),
@@ -273,6 +279,8 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     hdr: { textures: [t.hdr] },
     hdr_aa: { textures: [t.hdrAa] },
     aa_sum: { buffer: t.aaSum },
+    aa_list: { buffer: t.aaList },
+    aa_args: { buffer: t.aaArgs },
     bloom_down: { textures: t.down },
     bloom_up: { textures: t.up },
     ldr: { textures: [t.ldr] },
@@ -331,6 +339,9 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     // cam_up.w = 2 tan(fov/2) / height; cam_eye.w = tan(fov/2)
     packed[G.cam_up + 3] = (2 * packed[G.cam_eye + 3]) / t.height;
     device.queue.writeBuffer(globals, 0, packed);
+    // aa_flag appends to an empty list and raises the aa pass's workgroup count from 0.
+    device.queue.writeBuffer(t.aaList, 0, new Uint32Array([0]));
+    device.queue.writeBuffer(t.aaArgs, 0, new Uint32Array([0, 1, 1, 0]));
     const enc = device.createCommandEncoder();
     const cp = enc.beginComputePass();
     const res = table(t);
@@ -340,7 +351,13 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
       cp.setPipeline(b.pipeline);
       for (const i of iterations(p)) {
         cp.setBindGroup(0, bindGroup(p, b.layout, res, i));
-        cp.dispatchWorkgroups(...workgroups(p, invocations(p, res, i, t)));
+        if ('indirect' in p.dispatch) {
+          const r = resolve(res, p.dispatch.indirect, i);
+          if (!('buffer' in r)) throw new Error(`${p.name}: indirect dispatch from a texture`);
+          cp.dispatchWorkgroupsIndirect(r.buffer, 0);
+        } else {
+          cp.dispatchWorkgroups(...workgroups(p, invocations(p, res, i, t)));
+        }
       }
     }
     cp.end();

@@ -39,7 +39,8 @@ describe('manifest bindings', () => {
       for (const i of iterations(p)) {
         plan += p.name + (i === undefined ? '' : ` i=${i}`) + (p.when ? ` when ${p.when.globals}[${p.when.component}]${(p.when.equals ?? 1) !== 1 ? `=${p.when.equals}` : ''}` : '') + ':';
         for (const b of p.bindings) plan += ` @${b.binding} ${b.name}=${name(b.resource, i)}`;
-        const dispatch = 'size_of' in p.dispatch ? `size_of ${name(p.dispatch.size_of, i)}` : `given ${p.dispatch.given}`;
+        const dispatch =
+          'size_of' in p.dispatch ? `size_of ${name(p.dispatch.size_of, i)}` : 'indirect' in p.dispatch ? `indirect ${name(p.dispatch.indirect, i)}` : `given ${p.dispatch.given}`;
         plan += `; dispatch ${dispatch}; workgroup ${p.workgroup.join('x')}\n`;
       }
     }

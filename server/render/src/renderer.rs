@@ -119,7 +119,14 @@ struct Targets {
     hdr_row: u32,
     /// Per manifest pass, in order: one bind group and workgroup count per repeat index, in
     /// dispatch order.
-    steps: Vec<Vec<(wgpu::BindGroup, [u32; 3])>>,
+    steps: Vec<Vec<(wgpu::BindGroup, Workgroups)>>,
+}
+
+/// One dispatch's workgroup counts: known when the frame is encoded, or read by the GPU from
+/// a buffer an earlier pass wrote (manifest `dispatch: {indirect}`).
+enum Workgroups {
+    Direct([u32; 3]),
+    Indirect(String),
 }
 
 struct Layout {
@@ -332,7 +339,7 @@ impl Renderer {
         let pass = shaders::manifest().pass(tool)?;
         match pass.dispatch {
             Dispatch::Given(_) => Ok(pass.workgroups((invocations, 1))),
-            Dispatch::SizeOf(_) => Err(Error::Internal(format!("{tool}: dispatch is the size of a resource, not given"))),
+            Dispatch::SizeOf(_) | Dispatch::Indirect(_) => Err(Error::Internal(format!("{tool}: dispatch is not given by the caller"))),
         }
     }
 
@@ -408,6 +415,18 @@ impl Renderer {
             usage: wgpu::BufferUsages::STORAGE,
             mapped_at_creation: false,
         });
+        let aa_list = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("aa list"),
+            size: 4 * (1 + width as u64 * height as u64),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let aa_args = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("aa dispatch"),
+            size: 16,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         let ldr_row = align_row(width * 4);
         let hdr_row = align_row(width * 8);
         let readback = |label: &str, bytes: u64| {
@@ -428,6 +447,8 @@ impl Renderer {
             ("hdr".to_string(), Bound::Textures(vec![hdr])),
             ("hdr_aa".to_string(), Bound::Textures(vec![hdr_aa])),
             ("aa_sum".to_string(), Bound::Buffer(aa_sum)),
+            ("aa_list".to_string(), Bound::Buffer(aa_list)),
+            ("aa_args".to_string(), Bound::Buffer(aa_args)),
             ("bloom_down".to_string(), Bound::Textures(down)),
             ("bloom_up".to_string(), Bound::Textures(up)),
             ("ldr".to_string(), Bound::Textures(vec![ldr])),
@@ -437,11 +458,15 @@ impl Renderer {
         for pass in &m.passes {
             let mut per_pass = Vec::new();
             for i in m.iterations(pass)? {
-                let invocations = match &pass.dispatch {
-                    Dispatch::SizeOf(r) => table.size_of(r, i, m)?,
+                let groups = match &pass.dispatch {
+                    Dispatch::SizeOf(r) => Workgroups::Direct(pass.workgroups(table.size_of(r, i, m)?)),
+                    Dispatch::Indirect(r) => match table.resolve(r, i, m)? {
+                        Resolved::Buffer(_) => Workgroups::Indirect(r.name.clone()),
+                        Resolved::Texture(_) => return Err(Error::Internal(format!("frame pass {}: indirect dispatch from a texture", pass.name))),
+                    },
                     Dispatch::Given(what) => return Err(Error::Internal(format!("frame pass {} has a caller-given dispatch ({what})", pass.name))),
                 };
-                per_pass.push((self.bind(pass, i, &table)?, pass.workgroups(invocations)));
+                per_pass.push((self.bind(pass, i, &table)?, groups));
             }
             steps.push(per_pass);
         }
@@ -486,6 +511,9 @@ impl Renderer {
         self.queue.write_buffer(&self.stats, 0, &[0u8; STATS_BYTES as usize]);
 
         let t = self.targets.as_ref().expect("targets just ensured");
+        // aa_flag appends to an empty list and raises the aa pass's workgroup count from 0.
+        self.queue.write_buffer(t.table.buffer("aa_list"), 0, &[0u8; 4]);
+        self.queue.write_buffer(t.table.buffer("aa_args"), 0, bytemuck::cast_slice(&[0u32, 1, 1, 0]));
         let start = Instant::now();
         // Passes [from, to) of the manifest, those whose `when` holds, into one compute pass.
         let encode = |enc: &mut wgpu::CommandEncoder, globals: &Globals, from: usize, to: usize| -> Result<()> {
@@ -497,9 +525,12 @@ impl Renderer {
                     }
                 }
                 cp.set_pipeline(&self.pipelines[key]);
-                for (bg, [x, y, z]) in steps {
+                for (bg, groups) in steps {
                     cp.set_bind_group(0, bg, &[]);
-                    cp.dispatch_workgroups(*x, *y, *z);
+                    match groups {
+                        Workgroups::Direct([x, y, z]) => cp.dispatch_workgroups(*x, *y, *z),
+                        Workgroups::Indirect(name) => cp.dispatch_workgroups_indirect(t.table.buffer(name), 0),
+                    }
                 }
             }
             Ok(())

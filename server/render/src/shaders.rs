@@ -20,6 +20,7 @@ pub const FILES: &[(&str, &str)] = &[
     ("march/marcher.wgsl", include_str!("../../../shaders/march/marcher.wgsl")),
     ("passes/aa.wgsl", include_str!("../../../shaders/passes/aa.wgsl")),
     ("passes/aa_copy.wgsl", include_str!("../../../shaders/passes/aa_copy.wgsl")),
+    ("passes/aa_flag.wgsl", include_str!("../../../shaders/passes/aa_flag.wgsl")),
     ("passes/cone.wgsl", include_str!("../../../shaders/passes/cone.wgsl")),
     ("passes/march.wgsl", include_str!("../../../shaders/passes/march.wgsl")),
     ("passes/stats.wgsl", include_str!("../../../shaders/passes/stats.wgsl")),
@@ -144,6 +145,9 @@ pub enum Dispatch {
     SizeOf(ResourceRef),
     /// The caller states the count (tools): `(n, 1, 1)`.
     Given(String),
+    /// Workgroup counts read by the GPU from this buffer (x, y, z u32), which an earlier pass
+    /// of the frame writes: the aa pass runs only over the pixels aa_flag listed.
+    Indirect(ResourceRef),
 }
 
 /// A level of a texture chain, relative to the pass's repeat index `i` or absolute.

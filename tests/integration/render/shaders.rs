@@ -212,6 +212,7 @@ fn bind_plan() -> String {
             let dispatch = match &pass.dispatch {
                 Dispatch::SizeOf(r) => format!("size_of {}", name(r, i)),
                 Dispatch::Given(what) => format!("given {what}"),
+                Dispatch::Indirect(r) => format!("indirect {}", name(r, i)),
             };
             let [x, y, z] = pass.workgroup;
             out.push_str(&format!("; dispatch {dispatch}; workgroup {x}x{y}x{z}\n"));
@@ -245,6 +246,9 @@ fn manifest_names_only_declared_resources_and_globals_fields() {
         }
         if let Some(r) = &pass.repeat {
             assert_eq!(m.resource(&r.over).unwrap().kind, "texture_chain", "{}: repeat over {}", pass.name, r.over);
+        }
+        if let Dispatch::Indirect(r) = &pass.dispatch {
+            assert_eq!(m.resource(&r.name).unwrap().kind, "buffer", "{}: indirect dispatch from {}", pass.name, r.name);
         }
         let tool = m.tools.iter().any(|t| t.name == pass.name);
         assert_eq!(matches!(pass.dispatch, Dispatch::Given(_)), tool, "{}: only tools have a caller-given dispatch", pass.name);
