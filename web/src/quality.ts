@@ -54,9 +54,9 @@ export function applyLevel(packed: Float32Array, level: Level): void {
   packed[G.cost + 1] = Math.min(packed[G.cost + 1], 3);
   packed[G.cost + 2] = 0;
   packed[G.cost + 3] = Math.max(packed[G.cost + 3], 1.5);
-  // AA is the ladder's: on at the finest level only (the aa pass costs 1.2-1.7x a frame on
-  // lavapipe, docs/render.md), its extra samples tracing no bounce off surfaces reflecting
-  // <= 0.1 (the headless `aa` level's saving).
+  // AA is the ladder's: on at the finest level only (the headless `aa` level costs 1.0-1.6x
+  // a frame on lavapipe, docs/render.md), its extra samples tracing no bounce off surfaces
+  // reflecting <= 0.1 (the headless `aa` level's saving).
   packed[G.aa + 0] = Math.max(level.aa, 1);
   packed[G.aa + 3] = level.aa > 1 ? 1 : 0;
   // Every extra sample in one dispatch: the ladder's few never outrun a loop budget
