@@ -5,6 +5,7 @@
 
 use crate::support::render as support;
 
+use raybeat_lab::bench::render_quality::reference_options;
 use raybeat_render::RenderOptions;
 use support::{frame, renderer};
 
@@ -39,24 +40,10 @@ fn extra_aa_samples_skip_only_the_bounces_below_their_reflectivity_floor() {
     }
 }
 
-/// The converged reference's settings (server/lab's `reference_options`, menger's step
-/// scale): 16 samples in every pixel, 1024 small steps, a fine hit threshold.
+/// The converged reference's settings (16 samples in every pixel, 1024 small steps, a fine
+/// hit threshold) with `aa_chunk` samples a dispatch.
 fn reference_like(aa_chunk: u32) -> RenderOptions {
-    RenderOptions {
-        cone: false,
-        max_steps: Some(1024),
-        hit_px: Some(0.1),
-        step_scale: Some(0.25),
-        omega: 1.0,
-        shadow_omega: 1.0,
-        cone_omega: 1.0,
-        shadow_steps: 512,
-        shadow_max_step: 0.1,
-        aa: 16,
-        aa_contrast: -1.0,
-        aa_chunk,
-        ..Default::default()
-    }
+    RenderOptions { aa_chunk, ..reference_options("menger") }
 }
 
 /// Why `aa_chunk` exists: lavapipe ends all loops of an invocation once 65535 iterations have
