@@ -49,19 +49,18 @@ fn aa_flag_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         let p = vec2<i32>(gid.xy);
         let c = textureLoad(hdr_in, p, 0);
         textureStore(hdr_aa_out, p, c);
-        if (u32(globals.aa.x) > 1u) {
-            var edge = globals.aa.y < 0.0;
-            let hi = vec2<i32>(i32(w) - 1, i32(h) - 1);
-            var nbrs = array<vec2<i32>, 4>(vec2<i32>(-1, 0), vec2<i32>(1, 0), vec2<i32>(0, -1), vec2<i32>(0, 1));
-            for (var k = 0u; k < 4u && !edge; k = k + 1u) {
-                let q = clamp(p + nbrs[k], vec2<i32>(0), hi);
-                edge = aa_differs(c, textureLoad(hdr_in, q, 0));
-            }
-            if (edge) {
-                let slot = atomicAdd(&aa_list_out.count, 1u);
-                aa_list_out.pixels[slot] = gid.y * w + gid.x;
-                atomicMax(&aa_args_out[0], slot / 64u + 1u);
-            }
+        // (This pass runs only with AA on: aa.x > 1.)
+        var edge = globals.aa.y < 0.0;
+        let hi = vec2<i32>(i32(w) - 1, i32(h) - 1);
+        var nbrs = array<vec2<i32>, 4>(vec2<i32>(-1, 0), vec2<i32>(1, 0), vec2<i32>(0, -1), vec2<i32>(0, 1));
+        for (var k = 0u; k < 4u && !edge; k = k + 1u) {
+            let q = clamp(p + nbrs[k], vec2<i32>(0), hi);
+            edge = aa_differs(c, textureLoad(hdr_in, q, 0));
+        }
+        if (edge) {
+            let slot = atomicAdd(&aa_list_out.count, 1u);
+            aa_list_out.pixels[slot] = gid.y * w + gid.x;
+            atomicMax(&aa_args_out[0], slot / 64u + 1u);
         }
     }
 }

@@ -159,6 +159,9 @@ const component = (packed: Float32Array, name: string, c: number): number => {
 };
 type Bound = { buffer: GPUBuffer } | { textures: GPUTexture[] };
 type Resolved = { buffer: GPUBuffer } | { texture: GPUTexture };
+/** What the aa_list count and the aa pass's indirect dispatch start each frame from. */
+const AA_LIST_EMPTY = new Uint32Array([0]);
+const AA_ARGS_NONE = new Uint32Array([0, 1, 1, 0]);
 const isBufferKind = (kind: string) => kind === 'uniform' || kind === 'storage_read' || kind === 'storage_read_write';
 
 /** Workgroups to dispatch for `invocations` (x, y): ceil-divided by the pass's declared size. */
@@ -340,8 +343,8 @@ export async function createRenderer(gpu: Gpu, canvas: HTMLCanvasElement, catalo
     packed[G.cam_up + 3] = (2 * packed[G.cam_eye + 3]) / t.height;
     device.queue.writeBuffer(globals, 0, packed);
     // aa_flag appends to an empty list and raises the aa pass's workgroup count from 0.
-    device.queue.writeBuffer(t.aaList, 0, new Uint32Array([0]));
-    device.queue.writeBuffer(t.aaArgs, 0, new Uint32Array([0, 1, 1, 0]));
+    device.queue.writeBuffer(t.aaList, 0, AA_LIST_EMPTY);
+    device.queue.writeBuffer(t.aaArgs, 0, AA_ARGS_NONE);
     const enc = device.createCommandEncoder();
     const cp = enc.beginComputePass();
     const res = table(t);

@@ -536,24 +536,23 @@ impl Renderer {
             Ok(())
         };
         let new_encoder = || self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        // One submit per chunk: the first from the cone pass through aa, each further one aa
+        // alone, the last on to the tone map (without AA or with few samples: one, all passes).
+        let chunks = ranges.len().max(1);
         let mut enc = new_encoder();
-        if ranges.len() > 1 {
-            encode(&mut enc, &globals, 0, aa_index + 1)?;
-            self.queue.submit([enc.finish()]);
-            for [a, b] in &ranges[1..ranges.len() - 1] {
-                globals.aa_range = [*a as f32, *b as f32, 0.0, 0.0];
+        for k in 0..chunks {
+            if k > 0 {
+                let [a, b] = ranges[k];
+                globals.aa_range = [a as f32, b as f32, 0.0, 0.0];
                 self.queue.write_buffer(&self.globals, 0, globals.as_bytes());
-                let mut e = new_encoder();
-                encode(&mut e, &globals, aa_index, aa_index + 1)?;
-                self.queue.submit([e.finish()]);
             }
-            let [a, b] = ranges[ranges.len() - 1];
-            globals.aa_range = [a as f32, b as f32, 0.0, 0.0];
-            self.queue.write_buffer(&self.globals, 0, globals.as_bytes());
-            enc = new_encoder();
-            encode(&mut enc, &globals, aa_index, m.passes.len())?;
-        } else {
-            encode(&mut enc, &globals, 0, m.passes.len())?;
+            let from = if k == 0 { 0 } else { aa_index };
+            let to = if k + 1 == chunks { m.passes.len() } else { aa_index + 1 };
+            encode(&mut enc, &globals, from, to)?;
+            if k + 1 < chunks {
+                let done = std::mem::replace(&mut enc, new_encoder());
+                self.queue.submit([done.finish()]);
+            }
         }
         let extent = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let copy = |enc: &mut wgpu::CommandEncoder, tex: &wgpu::Texture, buf: &wgpu::Buffer, row: u32| {
